@@ -1,0 +1,144 @@
+#pragma once
+// A uniform bucket grid over axis-aligned boxes: the plain alternative to the ADT
+// (adt.hpp), with the same interface as BoxTree. Each box is listed in every cell it
+// overlaps; a query reports a box once, from the cell that holds the lower corner of the
+// overlap of the box and the query ("reference point" deduplication: no per-query state, so
+// concurrent queries are safe). Best when the stored boxes have about one size, as the sides
+// of a front do where the spacing varies slowly; bench/README.md compares the two.
+#include <aftmesh/core/ids.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <cmath>
+#include <vector>
+
+namespace aftmesh {
+
+template <int Dim>
+class BucketGrid {
+ public:
+  using Vec = std::array<double, Dim>;
+
+  // Cells of about `cell_size` over [lo, hi], at most max_cells in all (the size grows to fit).
+  BucketGrid(const Vec& lo, const Vec& hi, double cell_size, std::size_t max_cells = 1u << 22)
+      : origin_(lo) {
+    double h = cell_size > 0 ? cell_size : 1.0;
+    for (;;) {
+      std::size_t total = 1;
+      for (int k = 0; k < Dim; ++k) {
+        const double extent = std::max(hi[k] - lo[k], 0.0);
+        n_[k] = std::max<long>(1, static_cast<long>(std::ceil(extent / h)));
+        total *= static_cast<std::size_t>(n_[k]);
+      }
+      if (total <= max_cells) {
+        cells_.resize(total);
+        break;
+      }
+      h *= 1.5;
+    }
+    inv_h_ = 1.0 / h;
+  }
+
+  std::size_t size() const { return size_; }
+  bool contains(Id object) const { return object < objects_.size() && objects_[object].live; }
+
+  void insert(Id object, const Vec& min, const Vec& max) {
+    assert(!contains(object));
+    if (object >= objects_.size()) objects_.resize(std::size_t(object) + 1);
+    Object& o = objects_[object];
+    o.min = min;
+    o.max = max;
+    o.live = true;
+    for (int k = 0; k < Dim; ++k) {
+      o.first[k] = index(min[k], k);
+      o.last[k] = index(max[k], k);
+    }
+    for_cells(o.first, o.last, [&](std::size_t c) { cells_[c].push_back(object); });
+    ++size_;
+  }
+
+  bool erase(Id object) {
+    if (!contains(object)) return false;
+    Object& o = objects_[object];
+    for_cells(o.first, o.last, [&](std::size_t c) {
+      std::vector<Id>& cell = cells_[c];
+      auto it = std::find(cell.begin(), cell.end(), object);
+      assert(it != cell.end());
+      *it = cell.back();
+      cell.pop_back();
+    });
+    o.live = false;
+    --size_;
+    return true;
+  }
+
+  // Calls visit(object) for every stored box with min <= tmax and max >= tmin.
+  template <class Visit>
+  void overlapping(const Vec& tmin, const Vec& tmax, Visit&& visit) const {
+    std::array<long, Dim> first, last;
+    for (int k = 0; k < Dim; ++k) {
+      first[k] = index(tmin[k], k);
+      last[k] = index(tmax[k], k);
+      if (first[k] > last[k]) return;  // an empty (or NaN) target
+    }
+    std::array<long, Dim> at = first;
+    for (;;) {
+      for (Id id : cells_[flat(at)]) {
+        const Object& o = objects_[id];
+        bool reference = true, overlaps = true;
+        for (int k = 0; k < Dim; ++k) {
+          reference = reference && std::max(o.first[k], first[k]) == at[k];
+          overlaps = overlaps && o.min[k] <= tmax[k] && o.max[k] >= tmin[k];
+        }
+        if (reference && overlaps) visit(id);
+      }
+      int k = 0;
+      while (k < Dim && ++at[k] > last[k]) {
+        at[k] = first[k];
+        ++k;
+      }
+      if (k == Dim) break;
+    }
+  }
+
+ private:
+  struct Object {
+    Vec min{}, max{};
+    std::array<long, Dim> first{}, last{};
+    bool live = false;
+  };
+
+  long index(double x, int k) const {
+    const double t = (x - origin_[k]) * inv_h_;
+    if (!(t > 0)) return 0;  // also NaN
+    return std::min(static_cast<long>(t), n_[k] - 1);
+  }
+  std::size_t flat(const std::array<long, Dim>& at) const {
+    std::size_t c = 0;
+    for (int k = Dim - 1; k >= 0; --k) c = c * static_cast<std::size_t>(n_[k]) + at[k];
+    return c;
+  }
+  template <class F>
+  void for_cells(const std::array<long, Dim>& first, const std::array<long, Dim>& last, F&& f) {
+    std::array<long, Dim> at = first;
+    for (;;) {
+      f(flat(at));
+      int k = 0;
+      while (k < Dim && ++at[k] > last[k]) {
+        at[k] = first[k];
+        ++k;
+      }
+      if (k == Dim) break;
+    }
+  }
+
+  Vec origin_;
+  double inv_h_ = 1.0;
+  std::array<long, Dim> n_{};
+  std::vector<std::vector<Id>> cells_;
+  std::vector<Object> objects_;
+  std::size_t size_ = 0;
+};
+
+}  // namespace aftmesh

@@ -1,0 +1,52 @@
+#pragma once
+// Geometric predicates that are exact for every double input, nearly degenerate ones included.
+//
+// Tolerance model: none. orient2d and orient3d first evaluate the determinant in floating point
+// and accept its sign when it exceeds Shewchuk's forward error bound ("Adaptive Precision
+// Floating-Point Arithmetic and Fast Robust Geometric Predicates", 1997, stage A); otherwise
+// they recompute it exactly with floating-point expansions. Every other predicate here is a
+// combination of orientation signs and exact coordinate comparisons, so it is exact as well.
+// Inputs must be finite and well inside the double range (no overflow in products).
+#include <array>
+
+namespace aftmesh::predicates {
+
+// > 0 when a, b, c turn counter-clockwise, < 0 clockwise, 0 exactly when collinear.
+// The magnitude approximates twice the signed area; the sign is exact.
+double orient2d(const double* a, const double* b, const double* c);
+
+// > 0 when d lies on the side of plane (a, b, c) that (b-a)x(c-a) points to, i.e. when the
+// tetrahedron (a, b, c, d) is positively oriented; 0 exactly when coplanar. The magnitude
+// approximates six times the signed volume.
+double orient3d(const double* a, const double* b, const double* c, const double* d);
+
+inline int sign(double x) { return (x > 0) - (x < 0); }
+
+// How two objects meet. Ordered: a larger value is a stronger contact.
+enum class Contact {
+  none = 0,      // disjoint
+  touching = 1,  // they meet only in boundary points (an endpoint, an edge, a vertex)
+  crossing = 2,  // their relative interiors meet (proper crossing or overlap)
+};
+
+// Segments ab and cd in the plane. touching: they share only endpoints or an endpoint of one
+// lies on the other; crossing: the open segments meet in a point or (collinear) overlap.
+Contact segment_segment_2d(const double* a, const double* b, const double* c, const double* d);
+
+// Segment pq and triangle abc in space. crossing: the open segment meets the open triangle
+// (in a point, or along a piece when coplanar); touching: any other common point.
+Contact segment_triangle_3d(const double* p, const double* q, const double* a, const double* b,
+                            const double* c);
+
+// Triangles abc and def in space. crossing: their interiors meet (a transversal cut or, when
+// coplanar, overlapping areas); touching: they meet only on boundaries (shared vertex or edge).
+Contact triangle_triangle_3d(const std::array<const double*, 3>& t,
+                             const std::array<const double*, 3>& u);
+
+// Where a point lies with respect to a non-degenerate, positively oriented simplex.
+enum class Location { outside, on_boundary, inside };
+Location point_in_triangle(const double* p, const double* a, const double* b, const double* c);
+Location point_in_tetrahedron(const double* p, const double* a, const double* b, const double* c,
+                              const double* d);
+
+}  // namespace aftmesh::predicates

@@ -1,0 +1,24 @@
+#pragma once
+// Adjacency derived from cell2vert, rebuilt in bulk.
+#include <aftmesh/core/mesh.hpp>
+
+#include <array>
+#include <vector>
+
+namespace aftmesh {
+
+// The facets that belong to exactly one cell, oriented as in that cell (so with the domain on
+// their positive side, see simplex.hpp), in a deterministic order (by sorted vertex ids).
+template <int Dim>
+std::vector<std::array<Id, Dim>> boundary_facets(const SimplexMesh<Dim>& mesh);
+
+// Replaces mesh.facet2vert by boundary_facets(mesh), every facet with `marker`.
+template <int Dim>
+void set_boundary_facets(SimplexMesh<Dim>& mesh, int marker);
+
+extern template std::vector<std::array<Id, 2>> boundary_facets<2>(const SimplexMesh<2>&);
+extern template std::vector<std::array<Id, 3>> boundary_facets<3>(const SimplexMesh<3>&);
+extern template void set_boundary_facets<2>(SimplexMesh<2>&, int);
+extern template void set_boundary_facets<3>(SimplexMesh<3>&, int);
+
+}  // namespace aftmesh

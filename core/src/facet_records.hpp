@@ -1,0 +1,58 @@
+#pragma once
+// Every facet of every cell, keyed by its sorted vertex ids: sorting these records groups the
+// cells that share a facet. Internal to core (validation and topology).
+#include <aftmesh/core/mesh.hpp>
+#include <aftmesh/core/simplex.hpp>
+
+#include <algorithm>
+#include <array>
+#include <vector>
+
+namespace aftmesh::detail {
+
+// Sorts v; returns the parity of the sorting permutation (true: odd).
+template <std::size_t N>
+bool sort_with_parity(std::array<Id, N>& v) {
+  bool odd = false;
+  for (std::size_t i = 1; i < N; ++i)
+    for (std::size_t j = i; j > 0 && v[j - 1] > v[j]; --j) {
+      std::swap(v[j - 1], v[j]);
+      odd = !odd;
+    }
+  return odd;
+}
+
+template <int Dim>
+struct FacetRecord {
+  std::array<Id, Dim> key;  // sorted vertex ids
+  bool odd;                 // orientation of the cell's facet relative to the sorted order
+  Id cell;
+  int local;  // which facet of the cell (simplex.hpp)
+  bool operator<(const FacetRecord& o) const {
+    if (key != o.key) return key < o.key;
+    if (odd != o.odd) return odd < o.odd;
+    return cell < o.cell;
+  }
+};
+
+template <int Dim>
+std::vector<FacetRecord<Dim>> sorted_cell_facets(const SimplexMesh<Dim>& mesh) {
+  std::vector<FacetRecord<Dim>> facets;
+  facets.reserve(std::size_t(mesh.num_cells()) * (Dim + 1));
+  for (Id c = 0; c < mesh.num_cells(); ++c) {
+    const auto cv = mesh.cell(c);
+    int local = 0;
+    for (const auto& f : SimplexNumbering<Dim>::facet) {
+      FacetRecord<Dim> r;
+      for (int k = 0; k < Dim; ++k) r.key[k] = cv[f[k]];
+      r.odd = sort_with_parity(r.key);
+      r.cell = c;
+      r.local = local++;
+      facets.push_back(r);
+    }
+  }
+  std::sort(facets.begin(), facets.end());
+  return facets;
+}
+
+}  // namespace aftmesh::detail

@@ -1,0 +1,15 @@
+include(GoogleTest)
+
+# One test executable per module; each links only its module's target, which checks that the
+# layering holds (refine's habit).
+function(aftmesh_add_test name module)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE aftmesh::${module} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  aftmesh_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+endfunction()
+
+aftmesh_add_test(core_tests core
+  core/predicates_test.cpp core/adt_test.cpp core/bucket_grid_test.cpp core/validation_test.cpp
+  core/simplex_test.cpp)

@@ -1,0 +1,71 @@
+#include <aftmesh/core/bucket_grid.hpp>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <vector>
+
+namespace aftmesh {
+namespace {
+
+template <int Dim>
+void grid_against_brute_force(double cell, unsigned seed) {
+  using Vec = std::array<double, Dim>;
+  Vec lo, hi;
+  lo.fill(0.0);
+  hi.fill(1.0);
+  BucketGrid<Dim> grid(lo, hi, cell);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> coord(-0.1, 1.1), size(0.0, 0.02);
+  const Id n = 30000;
+  std::vector<Vec> mins(n), maxs(n);
+  std::vector<Id> live;
+  for (Id id = 0; id < n; ++id) {
+    for (int k = 0; k < Dim; ++k) {
+      mins[id][k] = coord(rng);
+      maxs[id][k] = mins[id][k] + (id % 100 == 0 ? 0.4 : size(rng));
+    }
+    grid.insert(id, mins[id], maxs[id]);
+    live.push_back(id);
+    if (id % 3 == 0) {
+      const std::size_t k = rng() % live.size();
+      ASSERT_TRUE(grid.erase(live[k]));
+      live[k] = live.back();
+      live.pop_back();
+    }
+    if (id % 100 == 0) {
+      Vec a, b;
+      for (int k = 0; k < Dim; ++k) {
+        a[k] = coord(rng);
+        b[k] = a[k] + 0.05;
+      }
+      std::vector<Id> found, want;
+      grid.overlapping(a, b, [&](Id i) { found.push_back(i); });
+      for (Id i : live) {
+        bool overlaps = true;
+        for (int k = 0; k < Dim; ++k) overlaps = overlaps && mins[i][k] <= b[k] && maxs[i][k] >= a[k];
+        if (overlaps) want.push_back(i);
+      }
+      std::sort(found.begin(), found.end());
+      ASSERT_TRUE(std::adjacent_find(found.begin(), found.end()) == found.end()) << "reported twice";
+      std::sort(want.begin(), want.end());
+      ASSERT_EQ(found, want);
+    }
+  }
+  EXPECT_EQ(grid.size(), live.size());
+}
+
+TEST(BucketGrid, Boxes2dMatchBruteForce) { grid_against_brute_force<2>(0.01, 11); }
+TEST(BucketGrid, Boxes3dMatchBruteForce) { grid_against_brute_force<3>(0.05, 12); }
+TEST(BucketGrid, CoarseCellsStillExact) { grid_against_brute_force<2>(0.5, 13); }
+
+TEST(BucketGrid, CapsTheNumberOfCells) {
+  BucketGrid<3> grid({0, 0, 0}, {1, 1, 1}, 1e-6, 1000);
+  grid.insert(0, {0.5, 0.5, 0.5}, {0.5, 0.5, 0.5});
+  int hits = 0;
+  grid.overlapping({0, 0, 0}, {1, 1, 1}, [&](Id) { ++hits; });
+  EXPECT_EQ(hits, 1);
+}
+
+}  // namespace
+}  // namespace aftmesh
