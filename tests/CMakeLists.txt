@@ -13,3 +13,6 @@ endfunction()
 aftmesh_add_test(core_tests core
   core/predicates_test.cpp core/adt_test.cpp core/bucket_grid_test.cpp core/validation_test.cpp
   core/simplex_test.cpp)
+aftmesh_add_test(metric_tests metric metric/mesh_parameters_test.cpp)
+aftmesh_add_test(remesh_tests remesh remesh/quality_test.cpp)
+aftmesh_add_test(solver_io_tests solver_io solver_io/medit_test.cpp)

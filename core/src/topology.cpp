@@ -1,5 +1,6 @@
 #include "facet_records.hpp"
 
+#include <aftmesh/core/predicates.hpp>
 #include <aftmesh/core/topology.hpp>
 
 namespace aftmesh {
@@ -29,6 +30,47 @@ void set_boundary_facets(SimplexMesh<Dim>& mesh, int marker) {
   for (const auto& f : boundary_facets(mesh)) mesh.add_facet(f, marker);
 }
 
+template <int Dim>
+OrientationFix orient_cells_and_facets(SimplexMesh<Dim>& mesh) {
+  OrientationFix fix;
+  for (Id c = 0; c < mesh.num_cells(); ++c) {
+    Id* v = mesh.cell2vert.data() + std::size_t(c) * (Dim + 1);
+    double o;
+    if constexpr (Dim == 2) {
+      o = predicates::orient2d(mesh.point_data(v[0]), mesh.point_data(v[1]), mesh.point_data(v[2]));
+    } else {
+      o = predicates::orient3d(mesh.point_data(v[0]), mesh.point_data(v[1]), mesh.point_data(v[2]),
+                               mesh.point_data(v[3]));
+    }
+    if (o < 0) {
+      std::swap(v[Dim - 1], v[Dim]);
+      ++fix.cells_flipped;
+    }
+  }
+  const auto facets = detail::sorted_cell_facets(mesh);
+  for (Id f = 0; f < mesh.num_facets(); ++f) {
+    Id* fv = mesh.facet2vert.data() + std::size_t(f) * Dim;
+    std::array<Id, Dim> key;
+    std::copy(fv, fv + Dim, key.begin());
+    const bool odd = detail::sort_with_parity(key);
+    auto first = std::lower_bound(facets.begin(), facets.end(), key,
+                                  [](const detail::FacetRecord<Dim>& r, const std::array<Id, Dim>& k) {
+                                    return r.key < k;
+                                  });
+    if (first == facets.end() || first->key != key || (first + 1 != facets.end() && (first + 1)->key == key)) {
+      ++fix.facets_not_on_boundary;
+      continue;
+    }
+    if (first->odd != odd) {
+      std::swap(fv[0], fv[1]);
+      ++fix.facets_flipped;
+    }
+  }
+  return fix;
+}
+
+template OrientationFix orient_cells_and_facets<2>(SimplexMesh<2>&);
+template OrientationFix orient_cells_and_facets<3>(SimplexMesh<3>&);
 template std::vector<std::array<Id, 2>> boundary_facets<2>(const SimplexMesh<2>&);
 template std::vector<std::array<Id, 3>> boundary_facets<3>(const SimplexMesh<3>&);
 template void set_boundary_facets<2>(SimplexMesh<2>&, int);

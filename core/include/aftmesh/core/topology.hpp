@@ -22,3 +22,22 @@ extern template void set_boundary_facets<2>(SimplexMesh<2>&, int);
 extern template void set_boundary_facets<3>(SimplexMesh<3>&, int);
 
 }  // namespace aftmesh
+
+namespace aftmesh {
+
+struct OrientationFix {
+  std::size_t cells_flipped = 0;         // negatively oriented cells made positive
+  std::size_t facets_flipped = 0;        // boundary facets turned to face into the domain
+  std::size_t facets_not_on_boundary = 0;  // listed facets that belong to no single cell
+};
+
+// Makes every cell positively oriented (swapping its last two vertices) and every listed
+// boundary facet oriented as in its cell. For meshes from solvers that do not normalize
+// orientation (dolfinx writes both), and from formats that leave facet orientation free.
+template <int Dim>
+OrientationFix orient_cells_and_facets(SimplexMesh<Dim>& mesh);
+
+extern template OrientationFix orient_cells_and_facets<2>(SimplexMesh<2>&);
+extern template OrientationFix orient_cells_and_facets<3>(SimplexMesh<3>&);
+
+}  // namespace aftmesh

@@ -1,0 +1,16 @@
+#pragma once
+// The subcommands of the aftmesh tool. Each add_* registers its options on the app and, when
+// chosen, sets `run` to the work to do. The work throws InputError (exit 2) or WorkError
+// (exit 1) and returns the exit code otherwise.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace aftmesh::cli {
+
+using Run = std::function<int()>;
+
+void add_quality_command(CLI::App& app, Run& run);
+void add_plot_command(CLI::App& app, Run& run);
+
+}  // namespace aftmesh::cli

@@ -1,0 +1,243 @@
+#include "plot.hpp"
+
+#include <aftmesh/core/error.hpp>
+#include <aftmesh/remesh/quality.hpp>
+#include <aftmesh/solver_io/atomic_file.hpp>
+#include <cairo-pdf.h>
+#include <cairo-svg.h>
+#include <cairo.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <numeric>
+#include <vector>
+
+namespace aftmesh::cli {
+namespace {
+
+struct Rgb {
+  double r, g, b;
+};
+
+// A perceptually ordered map for quality in [0, 1] (stops taken from matplotlib's viridis).
+Rgb quality_colour(double q) {
+  static constexpr Rgb stops[] = {{0.267, 0.005, 0.329}, {0.230, 0.322, 0.546},
+                                  {0.128, 0.567, 0.551}, {0.369, 0.789, 0.383},
+                                  {0.993, 0.906, 0.144}};
+  const double t = std::clamp(q, 0.0, 1.0) * 4;
+  const int i = std::min(3, static_cast<int>(t));
+  const double f = t - i;
+  return {stops[i].r + f * (stops[i + 1].r - stops[i].r), stops[i].g + f * (stops[i + 1].g - stops[i].g),
+          stops[i].b + f * (stops[i + 1].b - stops[i].b)};
+}
+
+Rgb marker_colour(int marker) {
+  static constexpr Rgb palette[] = {{0.894, 0.102, 0.110}, {0.216, 0.494, 0.722},
+                                    {0.302, 0.686, 0.290}, {0.596, 0.306, 0.639},
+                                    {1.000, 0.498, 0.000}, {0.651, 0.337, 0.157},
+                                    {0.969, 0.506, 0.749}, {0.600, 0.600, 0.600}};
+  return palette[static_cast<unsigned>(marker) % 8];
+}
+
+// A Cairo surface of the kind the extension asks for, written through an AtomicFile.
+class Canvas {
+ public:
+  Canvas(const std::string& path, double width, double height) : file_(path) {
+    const std::string ext = std::filesystem::path(path).extension().string();
+    if (ext == ".png") {
+      kind_ = Kind::png;
+      surface_ = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, int(width), int(height));
+    } else if (ext == ".svg") {
+      kind_ = Kind::vector;
+      surface_ = cairo_svg_surface_create(file_.temp_path().c_str(), width, height);
+    } else if (ext == ".pdf") {
+      kind_ = Kind::vector;
+      surface_ = cairo_pdf_surface_create(file_.temp_path().c_str(), width, height);
+    } else {
+      throw InputError(path, "", "cannot draw '" + ext + "' pictures (supported: .png, .svg, .pdf)");
+    }
+    cr_ = cairo_create(surface_);
+    cairo_set_source_rgb(cr_, 1, 1, 1);
+    cairo_paint(cr_);
+  }
+  ~Canvas() {
+    if (cr_) cairo_destroy(cr_);
+    if (surface_) cairo_surface_destroy(surface_);
+  }
+  Canvas(const Canvas&) = delete;
+  Canvas& operator=(const Canvas&) = delete;
+  cairo_t* cr() { return cr_; }
+
+  void finish() {
+    cairo_destroy(cr_);
+    cr_ = nullptr;
+    cairo_status_t status = CAIRO_STATUS_SUCCESS;
+    if (kind_ == Kind::png) status = cairo_surface_write_to_png(surface_, file_.temp_path().c_str());
+    cairo_surface_finish(surface_);
+    if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_status(surface_);
+    cairo_surface_destroy(surface_);
+    surface_ = nullptr;
+    if (status != CAIRO_STATUS_SUCCESS)
+      throw WorkError(file_.target() + ": cannot write the picture: " + cairo_status_to_string(status));
+    file_.commit();
+  }
+
+ private:
+  enum class Kind { png, vector };
+  AtomicFile file_;
+  Kind kind_ = Kind::png;
+  cairo_surface_t* surface_ = nullptr;
+  cairo_t* cr_ = nullptr;
+};
+
+void draw_title(cairo_t* cr, const std::string& title, double x, double y) {
+  if (title.empty()) return;
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 16);
+  cairo_move_to(cr, x, y);
+  cairo_show_text(cr, title.c_str());
+}
+
+void draw_colour_bar(cairo_t* cr, double x, double y, double w, double h) {
+  for (int i = 0; i < 100; ++i) {
+    const Rgb c = quality_colour(i / 99.0);
+    cairo_set_source_rgb(cr, c.r, c.g, c.b);
+    cairo_rectangle(cr, x + w * i / 100.0, y, w / 100.0 + 0.5, h);
+    cairo_fill(cr);
+  }
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+  cairo_set_font_size(cr, 12);
+  cairo_move_to(cr, x, y + h + 14);
+  cairo_show_text(cr, "0");
+  cairo_move_to(cr, x + w / 2 - 30, y + h + 14);
+  cairo_show_text(cr, "mean ratio");
+  cairo_move_to(cr, x + w - 8, y + h + 14);
+  cairo_show_text(cr, "1");
+}
+
+}  // namespace
+
+template <>
+void plot_mesh<2>(const SimplexMesh<2>& mesh, const std::string& path, const PlotOptions& o) {
+  if (mesh.num_verts() == 0) throw InputError(path, "", "the mesh is empty: nothing to draw");
+  Eigen::Vector2d lo = mesh.point(0), hi = lo;
+  for (Id v = 0; v < mesh.num_verts(); ++v) {
+    lo = lo.cwiseMin(mesh.point(v));
+    hi = hi.cwiseMax(mesh.point(v));
+  }
+  const double margin = 40, top = o.title.empty() ? margin : margin + 24, bar = o.fill ? 50 : 0;
+  const double w = o.width - 2 * margin;
+  const Eigen::Vector2d extent = (hi - lo).cwiseMax(1e-300);
+  const double scale = w / std::max(extent.x(), extent.y() / 3);  // very tall domains are capped
+  const double h = extent.y() * scale;
+  Canvas canvas(path, o.width, std::ceil(h + top + margin + bar));
+  cairo_t* cr = canvas.cr();
+  auto to_page = [&](Id v) {
+    const Eigen::Vector2d p = mesh.point(v);
+    return Eigen::Vector2d(margin + (p.x() - lo.x()) * scale, top + (hi.y() - p.y()) * scale);
+  };
+  const bool dense = mesh.num_cells() > 200000;  // edges would be a blur: fill only
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  for (Id c = 0; c < mesh.num_cells(); ++c) {
+    const auto cv = mesh.cell(c);
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2d p = to_page(cv[k]);
+      k == 0 ? cairo_move_to(cr, p.x(), p.y()) : cairo_line_to(cr, p.x(), p.y());
+    }
+    cairo_close_path(cr);
+    if (o.fill) {
+      const Rgb col = quality_colour(triangle_mean_ratio({mesh.point_data(cv[0]), mesh.point_data(cv[1]),
+                                                 mesh.point_data(cv[2])}));
+      cairo_set_source_rgb(cr, col.r, col.g, col.b);
+      if (o.edges && !dense) {
+        cairo_fill_preserve(cr);
+      } else {
+        cairo_fill(cr);
+      }
+    }
+    if (o.edges && !dense) {
+      cairo_set_source_rgba(cr, 0.1, 0.1, 0.1, 0.6);
+      cairo_set_line_width(cr, 0.5);
+      cairo_stroke(cr);
+    }
+  }
+  cairo_set_line_width(cr, 2.0);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  for (Id f = 0; f < mesh.num_facets(); ++f) {
+    const Rgb col = marker_colour(mesh.facet_marker[f]);
+    cairo_set_source_rgb(cr, col.r, col.g, col.b);
+    const Eigen::Vector2d a = to_page(mesh.facet(f)[0]), b = to_page(mesh.facet(f)[1]);
+    cairo_move_to(cr, a.x(), a.y());
+    cairo_line_to(cr, b.x(), b.y());
+    cairo_stroke(cr);
+  }
+  draw_title(cr, o.title, margin, margin);
+  if (o.fill) draw_colour_bar(cr, margin, top + h + 20, std::min(300.0, w), 12);
+  canvas.finish();
+}
+
+template <>
+void plot_mesh<3>(const SimplexMesh<3>& mesh, const std::string& path, const PlotOptions& o) {
+  if (mesh.num_facets() == 0)
+    throw InputError(path, "", "the mesh has no boundary faces: nothing to draw");
+  // An oblique view: turn 35 degrees about z, then tilt 25 degrees towards the viewer.
+  const Eigen::Matrix3d view = (Eigen::AngleAxisd(-65 * M_PI / 180, Eigen::Vector3d::UnitX()) *
+                                Eigen::AngleAxisd(-35 * M_PI / 180, Eigen::Vector3d::UnitZ()))
+                                   .toRotationMatrix();
+  std::vector<Eigen::Vector3d> p(mesh.num_verts());
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  for (Id v = 0; v < mesh.num_verts(); ++v) {
+    p[v] = view * mesh.point(v);
+    lo = lo.cwiseMin(p[v]);
+    hi = hi.cwiseMax(p[v]);
+  }
+  const double margin = 40, top = o.title.empty() ? margin : margin + 24;
+  const double w = o.width - 2 * margin;
+  const Eigen::Vector3d extent = (hi - lo).cwiseMax(1e-300);
+  const double scale = w / std::max(extent.x(), extent.y() / 3);
+  const double h = extent.y() * scale;
+  Canvas canvas(path, o.width, std::ceil(h + top + margin));
+  cairo_t* cr = canvas.cr();
+  // Painter's algorithm: farthest faces first (the viewer looks down -z).
+  std::vector<Id> order(mesh.num_facets());
+  std::iota(order.begin(), order.end(), Id(0));
+  auto depth = [&](Id f) {
+    double z = 0;
+    for (Id v : mesh.facet(f)) z += p[v].z();
+    return z;
+  };
+  std::sort(order.begin(), order.end(), [&](Id a, Id b) { return depth(a) < depth(b); });
+  const Eigen::Vector3d light = Eigen::Vector3d(0.3, 0.5, 1).normalized();
+  const bool dense = mesh.num_facets() > 200000;
+  for (Id f : order) {
+    const auto fv = mesh.facet(f);
+    const Eigen::Vector3d n = (p[fv[1]] - p[fv[0]]).cross(p[fv[2]] - p[fv[0]]).normalized();
+    const double shade = 0.35 + 0.65 * std::abs(n.dot(light));
+    const Rgb col = marker_colour(mesh.facet_marker[f]);
+    for (int k = 0; k < 3; ++k) {
+      const double x = margin + (p[fv[k]].x() - lo.x()) * scale;
+      const double y = top + (hi.y() - p[fv[k]].y()) * scale;
+      k == 0 ? cairo_move_to(cr, x, y) : cairo_line_to(cr, x, y);
+    }
+    cairo_close_path(cr);
+    cairo_set_source_rgb(cr, shade * col.r, shade * col.g, shade * col.b);
+    if (o.edges && !dense) {
+      cairo_fill_preserve(cr);
+      cairo_set_source_rgba(cr, 0.05, 0.05, 0.05, 0.7);
+      cairo_set_line_width(cr, 0.5);
+      cairo_stroke(cr);
+    } else {
+      cairo_fill(cr);
+    }
+  }
+  draw_title(cr, o.title, margin, margin);
+  canvas.finish();
+}
+
+}  // namespace aftmesh::cli
