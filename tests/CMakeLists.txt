@@ -16,3 +16,11 @@ aftmesh_add_test(core_tests core
 aftmesh_add_test(metric_tests metric metric/mesh_parameters_test.cpp)
 aftmesh_add_test(remesh_tests remesh remesh/quality_test.cpp)
 aftmesh_add_test(solver_io_tests solver_io solver_io/medit_test.cpp)
+
+add_executable(cli_tests app/cli_test.cpp)
+target_link_libraries(cli_tests PRIVATE GTest::gtest_main)
+target_compile_definitions(cli_tests PRIVATE AFTMESH_EXECUTABLE="$<TARGET_FILE:aftmesh>"
+  AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
+aftmesh_set_warnings(cli_tests)
+add_dependencies(cli_tests aftmesh)
+gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)

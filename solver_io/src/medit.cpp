@@ -195,6 +195,22 @@ AnyMesh read_medit(const std::string& path) {
       throw InputError(path, "", std::to_string(fix.facets_not_on_boundary) +
                                      " boundary records are not on the boundary of the cells");
   };
+  if (dim == 3 && records[2].empty() && !records[1].empty()) {
+    // Gmsh writes planar meshes as Dimension 3 with z = 0: read those as 2D.
+    for (std::size_t i = 2; i < coords.size(); i += 3)
+      if (coords[i] != 0)
+        throw InputError(path, "",
+                         "Triangles but no Tetrahedra, and vertex " + std::to_string(i / 3 + 1) +
+                             " has z != 0: a surface mesh, not a 2D or volume mesh");
+    std::vector<double> planar;
+    planar.reserve(coords.size() / 3 * 2);
+    for (std::size_t i = 0; i < coords.size(); i += 3) {
+      planar.push_back(coords[i]);
+      planar.push_back(coords[i + 1]);
+    }
+    coords = std::move(planar);
+    dim = 2;
+  }
   if (dim == 2) {
     Mesh2 mesh;
     fill(mesh, records[1], records[0]);

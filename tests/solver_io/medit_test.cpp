@@ -74,6 +74,21 @@ TEST_F(MeditTest, ReadingNormalizesOrientation) {
   EXPECT_TRUE(check_mesh(m).ok()) << check_mesh(m).summary();
 }
 
+TEST_F(MeditTest, PlanarDimension3FileReadsAs2d) {
+  // What Gmsh writes for a 2D mesh: Dimension 3, z = 0, no tetrahedra.
+  const std::string text = "MeshVersionFormatted 2\nDimension\n3\nVertices\n3\n0 0 0 1\n1 0 0 1\n"
+                           "0 1 0 1\nEdges\n3\n1 2 3\n2 3 3\n3 1 4\nTriangles\n1\n1 2 3 1\nEnd\n";
+  const AnyMesh any = read_mesh(write_text("gmsh.mesh", text));
+  ASSERT_TRUE(std::holds_alternative<Mesh2>(any));
+  const Mesh2& m = std::get<Mesh2>(any);
+  EXPECT_EQ(m.coords, (std::vector<double>{0, 0, 1, 0, 0, 1}));
+  EXPECT_EQ(m.facet_marker, (std::vector<int>{3, 3, 4}));
+  EXPECT_TRUE(check_mesh(m).ok());
+  std::string lifted = text;
+  lifted.replace(lifted.find("0 1 0 1"), 7, "0 1 5 1");
+  EXPECT_NE(error_of(lifted).find("a surface mesh"), std::string::npos);
+}
+
 TEST_F(MeditTest, ErrorsNameTheFileLineAndProblem) {
   const std::string head = "MeshVersionFormatted 2\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n";
   std::string e = error_of(head + "Triangles\n1\n1 2 4 0\nEnd\n");
