@@ -28,7 +28,9 @@ nlohmann::json to_json(const QualityReport& r, const MeshCheck& check) {
   j["cells"] = r.cells;
   j["boundary_facets"] = r.boundary_facets;
   j["measure"] = r.measure;
-  j["mean_ratio"] = {{"min", r.min_quality}, {"mean", r.mean_quality}, {"below_0.5", r.below_half},
+  j["mean_ratio"] = {{"min", r.min_quality},
+                     {"mean", r.mean_quality},
+                     {"below_0.5", r.below_half},
                      {"histogram", r.histogram}};
   j[r.dim == 2 ? "angles" : "dihedral_angles"] = {
       {"min", r.min_angle}, {"max", r.max_angle}, {"histogram_10deg", r.angle_histogram}};

@@ -1,11 +1,11 @@
 #include "plot.hpp"
 
-#include <aftmesh/core/error.hpp>
-#include <aftmesh/remesh/quality.hpp>
-#include <aftmesh/solver_io/atomic_file.hpp>
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
+#include <aftmesh/core/error.hpp>
+#include <aftmesh/remesh/quality.hpp>
+#include <aftmesh/solver_io/atomic_file.hpp>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -26,21 +26,23 @@ struct Rgb {
 
 // A perceptually ordered map for quality in [0, 1] (stops taken from matplotlib's viridis).
 Rgb quality_colour(double q) {
-  static constexpr Rgb stops[] = {{0.267, 0.005, 0.329}, {0.230, 0.322, 0.546},
-                                  {0.128, 0.567, 0.551}, {0.369, 0.789, 0.383},
+  static constexpr Rgb stops[] = {{0.267, 0.005, 0.329},
+                                  {0.230, 0.322, 0.546},
+                                  {0.128, 0.567, 0.551},
+                                  {0.369, 0.789, 0.383},
                                   {0.993, 0.906, 0.144}};
   const double t = std::clamp(q, 0.0, 1.0) * 4;
   const int i = std::min(3, static_cast<int>(t));
   const double f = t - i;
-  return {stops[i].r + f * (stops[i + 1].r - stops[i].r), stops[i].g + f * (stops[i + 1].g - stops[i].g),
+  return {stops[i].r + f * (stops[i + 1].r - stops[i].r),
+          stops[i].g + f * (stops[i + 1].g - stops[i].g),
           stops[i].b + f * (stops[i + 1].b - stops[i].b)};
 }
 
 Rgb marker_colour(int marker) {
-  static constexpr Rgb palette[] = {{0.894, 0.102, 0.110}, {0.216, 0.494, 0.722},
-                                    {0.302, 0.686, 0.290}, {0.596, 0.306, 0.639},
-                                    {1.000, 0.498, 0.000}, {0.651, 0.337, 0.157},
-                                    {0.969, 0.506, 0.749}, {0.600, 0.600, 0.600}};
+  static constexpr Rgb palette[] = {
+      {0.894, 0.102, 0.110}, {0.216, 0.494, 0.722}, {0.302, 0.686, 0.290}, {0.596, 0.306, 0.639},
+      {1.000, 0.498, 0.000}, {0.651, 0.337, 0.157}, {0.969, 0.506, 0.749}, {0.600, 0.600, 0.600}};
   return palette[static_cast<unsigned>(marker) % 8];
 }
 
@@ -59,7 +61,8 @@ class Canvas {
       kind_ = Kind::vector;
       surface_ = cairo_pdf_surface_create(file_.temp_path().c_str(), width, height);
     } else {
-      throw InputError(path, "", "cannot draw '" + ext + "' pictures (supported: .png, .svg, .pdf)");
+      throw InputError(path, "",
+                       "cannot draw '" + ext + "' pictures (supported: .png, .svg, .pdf)");
     }
     cr_ = cairo_create(surface_);
     cairo_set_source_rgb(cr_, 1, 1, 1);
@@ -77,13 +80,15 @@ class Canvas {
     cairo_destroy(cr_);
     cr_ = nullptr;
     cairo_status_t status = CAIRO_STATUS_SUCCESS;
-    if (kind_ == Kind::png) status = cairo_surface_write_to_png(surface_, file_.temp_path().c_str());
+    if (kind_ == Kind::png)
+      status = cairo_surface_write_to_png(surface_, file_.temp_path().c_str());
     cairo_surface_finish(surface_);
     if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_status(surface_);
     cairo_surface_destroy(surface_);
     surface_ = nullptr;
     if (status != CAIRO_STATUS_SUCCESS)
-      throw WorkError(file_.target() + ": cannot write the picture: " + cairo_status_to_string(status));
+      throw WorkError(file_.target() +
+                      ": cannot write the picture: " + cairo_status_to_string(status));
     file_.commit();
   }
 
@@ -152,8 +157,8 @@ void plot_mesh<2>(const SimplexMesh<2>& mesh, const std::string& path, const Plo
     }
     cairo_close_path(cr);
     if (o.fill) {
-      const Rgb col = quality_colour(triangle_mean_ratio({mesh.point_data(cv[0]), mesh.point_data(cv[1]),
-                                                 mesh.point_data(cv[2])}));
+      const Rgb col = quality_colour(triangle_mean_ratio(
+          {mesh.point_data(cv[0]), mesh.point_data(cv[1]), mesh.point_data(cv[2])}));
       cairo_set_source_rgb(cr, col.r, col.g, col.b);
       if (o.edges && !dense) {
         cairo_fill_preserve(cr);

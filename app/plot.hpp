@@ -10,10 +10,10 @@
 namespace aftmesh::cli {
 
 struct PlotOptions {
-  int width = 1200;        // pixels (points for SVG and PDF)
-  bool edges = true;       // draw the cell edges
-  bool fill = true;        // fill cells by quality (2D)
-  std::string title;       // drawn at the top when not empty
+  int width = 1200;   // pixels (points for SVG and PDF)
+  bool edges = true;  // draw the cell edges
+  bool fill = true;   // fill cells by quality (2D)
+  std::string title;  // drawn at the top when not empty
 };
 
 // Throws InputError for an unknown extension, WorkError when the file cannot be written.

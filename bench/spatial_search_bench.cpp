@@ -1,6 +1,7 @@
-// Spatial search structures for the boxes of an advancing front: the ADT (BoxTree), the
-// uniform bucket grid (BucketGrid) and Boost.Geometry's R-trees (R* and quadratic split, 16
-// entries a node), in the access patterns of a front. See bench/README.md.
+// Spatial search structures for the boxes of an advancing front: the ADT (BoxTree, also
+// queried with a bounded range: ADT-bounded), the uniform bucket grid (BucketGrid) and
+// Boost.Geometry's R-trees (R* and quadratic split, 16 entries a node), in the access
+// patterns of a front. See bench/README.md.
 //
 //   insert  build the structure from empty with N boxes              (items/s = boxes/s)
 //   query   small overlap queries around stored objects               (items/s = queries/s)
@@ -20,7 +21,7 @@
 // structure that query and churn start from. That structure is built once per (structure,
 // Dim, N) and shared: the insert case leaves its last build behind, the query case (read-only)
 // uses it, the churn case uses it up. In the insert case the destruction of the previous build
-// is paused out.
+// is paused out, and where it repeats, a first untimed build warms up.
 #include <aftmesh/core/adt.hpp>
 #include <aftmesh/core/bucket_grid.hpp>
 #include <aftmesh/core/ids.hpp>
@@ -34,6 +35,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <random>
@@ -167,6 +169,40 @@ class AdtIndex {
   aftmesh::BoxTree<Dim> tree_;
 };
 
+// The same BoxTree, queried with a bounded range. BoxTree::overlapping searches the 2N range
+// min in (-inf, tmax], max in [tmin, +inf) (17.11-17.12). If no stored box is wider than e_k
+// along axis k, an overlapping box also has min_k >= tmin_k - e_k and max_k <= tmax_k + e_k:
+// the range becomes bounded on both sides, so the descent prunes both ways. e is the largest
+// extent ever inserted (erase does not shrink it: it need only be an upper bound), rounded
+// outwards so that no box is lost.
+template <int Dim>
+class AdtBoundedIndex {
+ public:
+  explicit AdtBoundedIndex(double /*cell*/) : tree_(filled<Dim>(0.0), filled<Dim>(1.0)) {}
+  void insert(Id id, const Box<Dim>& b) {
+    for (int k = 0; k < Dim; ++k)
+      extent_[k] = std::max(extent_[k], std::nextafter(b.max[k] - b.min[k], inf));
+    tree_.insert(id, b.min, b.max);
+  }
+  void erase(Id id, const Box<Dim>& /*b*/) { tree_.erase(id); }
+  template <class F>
+  void query(const Box<Dim>& q, F&& f) const {
+    typename aftmesh::AlternatingDigitalTree<2 * Dim>::Point a, b;
+    for (int k = 0; k < Dim; ++k) {
+      a[k] = std::nextafter(q.min[k] - extent_[k], -inf);
+      b[k] = q.max[k];
+      a[Dim + k] = q.min[k];
+      b[Dim + k] = std::nextafter(q.max[k] + extent_[k], inf);
+    }
+    tree_.tree().search(a, b, [&f](Id id, const auto&) { f(id); });
+  }
+
+ private:
+  static constexpr double inf = std::numeric_limits<double>::infinity();
+  aftmesh::BoxTree<Dim> tree_;
+  Vec<Dim> extent_ = filled<Dim>(0.0);
+};
+
 template <int Dim>
 class GridIndex {
  public:
@@ -248,6 +284,12 @@ void bm_insert(benchmark::State& state, Case c) {
   const Objects<Dim>& o = objects<Dim>(c);
   std::optional<Index>& index = shared<Index>(c);
   index.reset();
+  if (state.max_iterations > 1) {
+    // A first, untimed build, so that the repeats all find the allocator's pages mapped; a
+    // single build (N = 10^6) pays its page faults, as the generator's would.
+    index.emplace(o.cell);
+    build(*index, o);
+  }
   for (auto _ : state) {
     if (index) {
       state.PauseTiming();
@@ -377,6 +419,7 @@ void register_case(Workload w, const std::string& prefix, Case c, const std::str
 template <int Dim>
 void register_all(Workload w, const std::string& prefix, Case c) {
   register_case<AdtIndex<Dim>, Dim>(w, prefix, c, "ADT");
+  register_case<AdtBoundedIndex<Dim>, Dim>(w, prefix, c, "ADT-bounded");
   register_case<GridIndex<Dim>, Dim>(w, prefix, c, "grid");
   register_case<RstarIndex<Dim>, Dim>(w, prefix, c, "rtree-rstar16");
   register_case<QuadraticIndex<Dim>, Dim>(w, prefix, c, "rtree-quadratic16");

@@ -24,3 +24,13 @@ target_compile_definitions(cli_tests PRIVATE AFTMESH_EXECUTABLE="$<TARGET_FILE:a
 aftmesh_set_warnings(cli_tests)
 add_dependencies(cli_tests aftmesh)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
+
+# find_package(aftmesh) from an installed tree. Not under the sanitizers: the installed
+# static libraries would need the sanitizer runtime in the consumer too.
+if(NOT AFTMESH_SANITIZE)
+  add_test(NAME consumer.find_package
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+      -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+  set_tests_properties(consumer.find_package PROPERTIES LABELS install TIMEOUT 300)
+endif()

@@ -180,7 +180,8 @@ Contact segment_triangle_2d(const double* p, const double* q, const double* a0, 
     return mask;
   };
   const int mp = edge_mask(p), mq = edge_mask(q);
-  if (same_point2(p, q)) return mp < 0 ? Contact::none : mp == 0 ? Contact::crossing : Contact::touching;
+  if (same_point2(p, q))
+    return mp < 0 ? Contact::none : mp == 0 ? Contact::crossing : Contact::touching;
   if (mp == 0 || mq == 0) return Contact::crossing;
   Contact best = Contact::none;
   for (int e = 0; e < 3; ++e) {
@@ -306,7 +307,8 @@ Contact segment_triangle_3d(const double* p, const double* q, const double* a, c
     Contact best = Contact::none;
     const double* v[3] = {a, b, c};
     for (int e = 0; e < 3; ++e)
-      best = std::max(best, std::min(Contact::touching, segment_segment_3d(p, q, v[e], v[(e + 1) % 3])));
+      best = std::max(best,
+                      std::min(Contact::touching, segment_segment_3d(p, q, v[e], v[(e + 1) % 3])));
     return best;
   }
   const int s = sign(orient3d(a, b, c, p)), t = sign(orient3d(a, b, c, q));
@@ -323,7 +325,7 @@ Contact segment_triangle_3d(const double* p, const double* q, const double* a, c
     const double* v[3] = {A.data(), B.data(), C.data()};
     if (orient2d(v[0], v[1], v[2]) < 0) std::swap(v[1], v[2]);
     return locate_2d(X.data(), v[0], v[1], v[2]) == Location::outside ? Contact::none
-                                                                       : Contact::touching;
+                                                                      : Contact::touching;
   }
   // The open segment crosses the plane at one point; where is it with respect to the edges?
   const int e0 = sign(orient3d(p, q, a, b)), e1 = sign(orient3d(p, q, b, c)),

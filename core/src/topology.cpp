@@ -53,11 +53,11 @@ OrientationFix orient_cells_and_facets(SimplexMesh<Dim>& mesh) {
     std::array<Id, Dim> key;
     std::copy(fv, fv + Dim, key.begin());
     const bool odd = detail::sort_with_parity(key);
-    auto first = std::lower_bound(facets.begin(), facets.end(), key,
-                                  [](const detail::FacetRecord<Dim>& r, const std::array<Id, Dim>& k) {
-                                    return r.key < k;
-                                  });
-    if (first == facets.end() || first->key != key || (first + 1 != facets.end() && (first + 1)->key == key)) {
+    auto first = std::lower_bound(
+        facets.begin(), facets.end(), key,
+        [](const detail::FacetRecord<Dim>& r, const std::array<Id, Dim>& k) { return r.key < k; });
+    if (first == facets.end() || first->key != key ||
+        (first + 1 != facets.end() && (first + 1)->key == key)) {
       ++fix.facets_not_on_boundary;
       continue;
     }

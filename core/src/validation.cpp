@@ -40,8 +40,8 @@ class Problem {
   void report(std::vector<std::string>& problems) const {
     if (count_ == 0) return;
     std::ostringstream s;
-    s << count_ << ' ' << what_ << " (" << examples_text_ << (count_ > std::size_t(examples_) ? "; ..." : "")
-      << ')';
+    s << count_ << ' ' << what_ << " (" << examples_text_
+      << (count_ > std::size_t(examples_) ? "; ..." : "") << ')';
     problems.push_back(s.str());
   }
 
@@ -77,8 +77,8 @@ std::string id_list(const char* what, std::span<const Id> ids) {
 template <int Dim>
 double signed_measure(const std::array<const double*, Dim + 1>& p) {
   if constexpr (Dim == 2) {
-    return 0.5 * ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) -
-                  (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]));
+    return 0.5 *
+           ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]));
   } else {
     const double u[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
     const double v[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
@@ -110,7 +110,8 @@ MeshCheck check_mesh(const SimplexMesh<Dim>& mesh, const CheckOptions& options) 
       if (v >= num_verts) bad_ids.add("cell " + std::to_string(c) + " vertex " + std::to_string(v));
   for (Id f = 0; f < mesh.num_facets(); ++f)
     for (Id v : mesh.facet(f))
-      if (v >= num_verts) bad_ids.add("facet " + std::to_string(f) + " vertex " + std::to_string(v));
+      if (v >= num_verts)
+        bad_ids.add("facet " + std::to_string(f) + " vertex " + std::to_string(v));
   check.bad_vertex_ids = bad_ids.count();
   bad_ids.report(check.problems);
   if (bad_ids.count() > 0 || mesh.facet_marker.size() != mesh.num_facets()) {
@@ -181,10 +182,9 @@ MeshCheck check_mesh(const SimplexMesh<Dim>& mesh, const CheckOptions& options) 
     for (int k = 0; k < Dim; ++k) p[k] = mesh.point_data(fv[k]);
     p[Dim] = centre.data();
     enclosed.add(signed_measure<Dim>(p));
-    auto first = std::lower_bound(facets.begin(), facets.end(), key,
-                                  [](const detail::FacetRecord<Dim>& r, const std::array<Id, Dim>& k) {
-                                    return r.key < k;
-                                  });
+    auto first = std::lower_bound(
+        facets.begin(), facets.end(), key,
+        [](const detail::FacetRecord<Dim>& r, const std::array<Id, Dim>& k) { return r.key < k; });
     auto last = first;
     while (last != facets.end() && last->key == key) ++last;
     const std::string name = "facet " + std::to_string(f);
@@ -241,7 +241,8 @@ MeshCheck check_mesh(const SimplexMesh<Dim>& mesh, const CheckOptions& options) 
         for (int k = 0; k < Dim; ++k) d2 += (x[k] - y[k]) * (x[k] - y[k]);
         if (d2 <= r * r && (twin == no_id || w < twin)) twin = w;
       });
-      if (twin != no_id) duplicates.add("vertex " + std::to_string(v) + " = " + std::to_string(twin));
+      if (twin != no_id)
+        duplicates.add("vertex " + std::to_string(v) + " = " + std::to_string(twin));
       tree.insert(v, x);
     }
     check.duplicate_vertices = duplicates.count();
@@ -257,7 +258,8 @@ MeshCheck check_mesh(const SimplexMesh<Dim>& mesh, const CheckOptions& options) 
   }
 
   auto differ = [&](double a, double b) {
-    return std::abs(a - b) > options.measure_tolerance * std::max({std::abs(a), std::abs(b), 1e-300});
+    return std::abs(a - b) >
+           options.measure_tolerance * std::max({std::abs(a), std::abs(b), 1e-300});
   };
   if (differ(check.cell_measure, check.boundary_measure)) {
     std::ostringstream s;
@@ -266,7 +268,8 @@ MeshCheck check_mesh(const SimplexMesh<Dim>& mesh, const CheckOptions& options) 
       << check.boundary_measure;
     check.problems.push_back(s.str());
   }
-  if (!std::isnan(options.expected_measure) && differ(check.cell_measure, options.expected_measure)) {
+  if (!std::isnan(options.expected_measure) &&
+      differ(check.cell_measure, options.expected_measure)) {
     std::ostringstream s;
     s.precision(17);
     s << "cells measure " << check.cell_measure << " but the domain measures "

@@ -133,10 +133,10 @@ std::string format(const QualityReport& r) {
   s.precision(4);
   const char* cell = r.dim == 2 ? "triangles" : "tetrahedra";
   s << r.vertices << " vertices, " << r.cells << ' ' << cell << ", " << r.boundary_facets
-    << " boundary " << (r.dim == 2 ? "edges" : "faces") << ", " << (r.dim == 2 ? "area " : "volume ")
-    << r.measure << '\n';
-  s << "mean ratio: min " << r.min_quality << ", mean " << r.mean_quality << ", "
-    << r.below_half << " below 0.5\n";
+    << " boundary " << (r.dim == 2 ? "edges" : "faces") << ", "
+    << (r.dim == 2 ? "area " : "volume ") << r.measure << '\n';
+  s << "mean ratio: min " << r.min_quality << ", mean " << r.mean_quality << ", " << r.below_half
+    << " below 0.5\n";
   s << (r.dim == 2 ? "angles" : "dihedral angles") << ": min " << r.min_angle << ", max "
     << r.max_angle << " degrees\n";
   s << "edge length: min " << r.min_edge << ", mean " << r.mean_edge << ", max " << r.max_edge

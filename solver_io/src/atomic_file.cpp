@@ -1,11 +1,11 @@
 #include <aftmesh/core/error.hpp>
 #include <aftmesh/solver_io/atomic_file.hpp>
 
+#include <unistd.h>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <unistd.h>
 
 namespace aftmesh {
 

@@ -6,12 +6,12 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
-#include <cmath>
-#include <type_traits>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <type_traits>
 #include <vector>
 
 namespace aftmesh {
@@ -68,7 +68,8 @@ class Tokens {
   }
   std::size_t count(const char* section) {
     const long long n = integer("a count");
-    if (n < 0 || n > (1ll << 31)) fail(std::string("bad count ") + std::to_string(n) + " for " + section);
+    if (n < 0 || n > (1ll << 31))
+      fail(std::string("bad count ") + std::to_string(n) + " for " + section);
     return std::size_t(n);
   }
 
@@ -92,9 +93,15 @@ struct Skipped {
   int reals_per_dim;
 };
 constexpr Skipped skipped_sections[] = {
-    {"corners", 1, 0},          {"requiredvertices", 1, 0}, {"ridges", 1, 0},
-    {"requirededges", 1, 0},    {"requiredtriangles", 1, 0}, {"normals", 0, 1},
-    {"tangents", 0, 1},         {"normalatvertices", 2, 0}, {"tangentatvertices", 2, 0},
+    {"corners", 1, 0},
+    {"requiredvertices", 1, 0},
+    {"ridges", 1, 0},
+    {"requirededges", 1, 0},
+    {"requiredtriangles", 1, 0},
+    {"normals", 0, 1},
+    {"tangents", 0, 1},
+    {"normalatvertices", 2, 0},
+    {"tangentatvertices", 2, 0},
     {"requiredtetrahedra", 1, 0},
 };
 
@@ -131,7 +138,8 @@ AnyMesh read_medit(const std::string& path) {
       for (std::size_t i = 0; i < n; ++i) {
         for (int k = 0; k < dim; ++k) {
           const double x = tokens.real("a coordinate");
-          if (!std::isfinite(x)) tokens.fail("coordinate of vertex " + std::to_string(i + 1) + " is not finite");
+          if (!std::isfinite(x))
+            tokens.fail("coordinate of vertex " + std::to_string(i + 1) + " is not finite");
           coords.push_back(x);
         }
         tokens.integer("a vertex reference");
@@ -192,8 +200,9 @@ AnyMesh read_medit(const std::string& path) {
     }
     const OrientationFix fix = orient_cells_and_facets(mesh);
     if (fix.facets_not_on_boundary > 0)
-      throw InputError(path, "", std::to_string(fix.facets_not_on_boundary) +
-                                     " boundary records are not on the boundary of the cells");
+      throw InputError(path, "",
+                       std::to_string(fix.facets_not_on_boundary) +
+                           " boundary records are not on the boundary of the cells");
   };
   if (dim == 3 && records[2].empty() && !records[1].empty()) {
     // Gmsh writes planar meshes as Dimension 3 with z = 0: read those as 2D.
@@ -226,7 +235,8 @@ void write_medit(const std::string& path, const SimplexMesh<Dim>& mesh) {
   AtomicFile file(path);
   std::FILE* f = std::fopen(file.temp_path().c_str(), "w");
   if (!f) throw WorkError(path + ": cannot write the file");
-  std::fprintf(f, "MeshVersionFormatted 2\n\nDimension %d\n\nVertices\n%u\n", Dim, mesh.num_verts());
+  std::fprintf(f, "MeshVersionFormatted 2\n\nDimension %d\n\nVertices\n%u\n", Dim,
+               mesh.num_verts());
   for (Id v = 0; v < mesh.num_verts(); ++v) {
     for (int k = 0; k < Dim; ++k) std::fprintf(f, "%.17g ", mesh.point(v)[k]);
     std::fprintf(f, "0\n");

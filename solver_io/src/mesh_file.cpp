@@ -13,7 +13,8 @@ std::string extension(const std::string& path) {
 [[noreturn]] void unsupported(const std::string& path, const char* verb) {
   const std::string ext = extension(path);
   throw InputError(path, "",
-                   "cannot " + std::string(verb) + " '" + (ext.empty() ? std::string("(no extension)") : ext) +
+                   "cannot " + std::string(verb) + " '" +
+                       (ext.empty() ? std::string("(no extension)") : ext) +
                        "' files (supported: .mesh)");
 }
 

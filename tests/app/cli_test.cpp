@@ -1,12 +1,12 @@
 // The aftmesh tool as a user meets it: exit codes, one-line errors, outputs on disk.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <sys/wait.h>
 
 namespace {
 
@@ -19,8 +19,10 @@ struct Result {
 
 // A folder of this test's own: ctest runs tests in parallel processes.
 fs::path test_dir() {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("aftmesh_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+  const fs::path dir =
+      fs::temp_directory_path() /
+      ("aftmesh_cli_" +
+       std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
   fs::create_directories(dir);
   return dir;
 }
@@ -41,9 +43,7 @@ Result run(const std::string& args) {
 
 std::string temp(const std::string& name) { return (test_dir() / name).string(); }
 
-bool one_line(const std::string& s) {
-  return !s.empty() && s.find('\n') == s.size() - 1;
-}
+bool one_line(const std::string& s) { return !s.empty() && s.find('\n') == s.size() - 1; }
 
 TEST(Cli, HelpAndVersionExitZero) {
   Result r = run("--help");
@@ -78,11 +78,13 @@ TEST(Cli, MissingArgumentsAndBadOptionsAreBadUsage) {
 
 TEST(Cli, BadInputNamesTheFileAndTheLine) {
   const std::string bad = temp("bad.mesh");
-  std::ofstream(bad) << "MeshVersionFormatted 2\nDimension 2\nVertices\n1\n0 0 0\nTriangles\n1\n1 2 3 0\n";
+  std::ofstream(bad)
+      << "MeshVersionFormatted 2\nDimension 2\nVertices\n1\n0 0 0\nTriangles\n1\n1 2 3 0\n";
   Result r = run("quality " + bad);
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err, "aftmesh: error: " + bad + ":line 8: vertex index 2 out of range 1..1 in "
-                   "Triangles record 1\n");
+  EXPECT_EQ(r.err, "aftmesh: error: " + bad +
+                       ":line 8: vertex index 2 out of range 1..1 in "
+                       "Triangles record 1\n");
   r = run("quality " + temp("absent.mesh"));
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "aftmesh: error: " + temp("absent.mesh") + ": cannot open the file\n");

@@ -1,5 +1,5 @@
-#include <aftmesh/core/adt.hpp>
 #include <gtest/gtest.h>
+#include <aftmesh/core/adt.hpp>
 
 #include <algorithm>
 #include <random>
@@ -118,7 +118,8 @@ void boxes_against_brute_force(Index& index, unsigned seed) {
       index.overlapping(a, b, [&](Id id) { found.push_back(id); });
       for (Id id : live_ids) {
         bool overlaps = true;
-        for (int k = 0; k < Dim; ++k) overlaps = overlaps && mins[id][k] <= b[k] && maxs[id][k] >= a[k];
+        for (int k = 0; k < Dim; ++k)
+          overlaps = overlaps && mins[id][k] <= b[k] && maxs[id][k] >= a[k];
         if (overlaps) want.push_back(id);
       }
       std::sort(found.begin(), found.end());

@@ -1,5 +1,5 @@
-#include <aftmesh/core/bucket_grid.hpp>
 #include <gtest/gtest.h>
+#include <aftmesh/core/bucket_grid.hpp>
 
 #include <algorithm>
 #include <random>
@@ -43,11 +43,13 @@ void grid_against_brute_force(double cell, unsigned seed) {
       grid.overlapping(a, b, [&](Id i) { found.push_back(i); });
       for (Id i : live) {
         bool overlaps = true;
-        for (int k = 0; k < Dim; ++k) overlaps = overlaps && mins[i][k] <= b[k] && maxs[i][k] >= a[k];
+        for (int k = 0; k < Dim; ++k)
+          overlaps = overlaps && mins[i][k] <= b[k] && maxs[i][k] >= a[k];
         if (overlaps) want.push_back(i);
       }
       std::sort(found.begin(), found.end());
-      ASSERT_TRUE(std::adjacent_find(found.begin(), found.end()) == found.end()) << "reported twice";
+      ASSERT_TRUE(std::adjacent_find(found.begin(), found.end()) == found.end())
+          << "reported twice";
       std::sort(want.begin(), want.end());
       ASSERT_EQ(found, want);
     }

@@ -1,5 +1,5 @@
-#include <aftmesh/core/predicates.hpp>
 #include <gtest/gtest.h>
+#include <aftmesh/core/predicates.hpp>
 
 #include <cmath>
 #include <random>
@@ -88,15 +88,15 @@ TEST(SegmentSegment2d, ClassifiesEveryKindOfContact) {
   const double o[2] = {0, 0}, x[2] = {2, 0}, y[2] = {0, 2}, xy[2] = {2, 2};
   const double m[2] = {1, 0}, m_up[2] = {1, 1}, far[2] = {5, 0}, far2[2] = {6, 0};
   const double three[2] = {3, 0}, one_neg[2] = {1, -1};
-  EXPECT_EQ(segment_segment_2d(o, xy, x, y), Contact::crossing);      // an X
-  EXPECT_EQ(segment_segment_2d(o, x, o, y), Contact::touching);       // shared endpoint
-  EXPECT_EQ(segment_segment_2d(o, x, m, m_up), Contact::touching);    // T junction
-  EXPECT_EQ(segment_segment_2d(o, x, m, three), Contact::crossing);   // collinear overlap
-  EXPECT_EQ(segment_segment_2d(o, m, m, three), Contact::touching);   // collinear, end to end
-  EXPECT_EQ(segment_segment_2d(o, m, far, far2), Contact::none);      // collinear, apart
-  EXPECT_EQ(segment_segment_2d(o, x, y, xy), Contact::none);          // parallel
-  EXPECT_EQ(segment_segment_2d(o, y, m, one_neg), Contact::none);     // the line, not the segment
-  EXPECT_EQ(segment_segment_2d(o, x, m, m), Contact::touching);       // a point on a segment
+  EXPECT_EQ(segment_segment_2d(o, xy, x, y), Contact::crossing);     // an X
+  EXPECT_EQ(segment_segment_2d(o, x, o, y), Contact::touching);      // shared endpoint
+  EXPECT_EQ(segment_segment_2d(o, x, m, m_up), Contact::touching);   // T junction
+  EXPECT_EQ(segment_segment_2d(o, x, m, three), Contact::crossing);  // collinear overlap
+  EXPECT_EQ(segment_segment_2d(o, m, m, three), Contact::touching);  // collinear, end to end
+  EXPECT_EQ(segment_segment_2d(o, m, far, far2), Contact::none);     // collinear, apart
+  EXPECT_EQ(segment_segment_2d(o, x, y, xy), Contact::none);         // parallel
+  EXPECT_EQ(segment_segment_2d(o, y, m, one_neg), Contact::none);    // the line, not the segment
+  EXPECT_EQ(segment_segment_2d(o, x, m, m), Contact::touching);      // a point on a segment
 }
 
 TEST(SegmentSegment2d, NearlyTouchingEndpointIsDecidedExactly) {
@@ -116,18 +116,18 @@ TEST(SegmentTriangle3d, ClassifiesEveryKindOfContact) {
   auto seg = [&](std::array<double, 3> p, std::array<double, 3> q) {
     return segment_triangle_3d(p.data(), q.data(), a, b, c);
   };
-  EXPECT_EQ(seg({0.2, 0.2, -1}, {0.2, 0.2, 1}), Contact::crossing);   // through the interior
-  EXPECT_EQ(seg({0.5, 0.0, -1}, {0.5, 0.0, 1}), Contact::touching);   // through an edge
-  EXPECT_EQ(seg({0, 0, -1}, {0, 0, 1}), Contact::touching);           // through a vertex
-  EXPECT_EQ(seg({0.2, 0.2, 0}, {0.2, 0.2, 1}), Contact::touching);    // endpoint on the face
-  EXPECT_EQ(seg({2, 2, -1}, {2, 2, 1}), Contact::none);               // misses
-  EXPECT_EQ(seg({0.2, 0.2, 0.5}, {0.3, 0.2, 0.5}), Contact::none);    // parallel, above
-  EXPECT_EQ(seg({-1, 0.2, 0}, {2, 0.2, 0}), Contact::crossing);       // coplanar, across
-  EXPECT_EQ(seg({-1, 0, 0}, {2, 0, 0}), Contact::touching);           // coplanar, along an edge
-  EXPECT_EQ(seg({0, 0, 0}, {0.5, 0.5, 0}), Contact::crossing);        // vertex to opposite edge
-  EXPECT_EQ(seg({1, 0, 0}, {0, 1, 0}), Contact::touching);            // the edge itself
-  EXPECT_EQ(seg({-1, -1, 0}, {-2, 3, 0}), Contact::none);             // coplanar, apart
-  EXPECT_EQ(seg({0.2, 0.2, 0}, {0.3, 0.2, 0}), Contact::crossing);    // inside the face
+  EXPECT_EQ(seg({0.2, 0.2, -1}, {0.2, 0.2, 1}), Contact::crossing);  // through the interior
+  EXPECT_EQ(seg({0.5, 0.0, -1}, {0.5, 0.0, 1}), Contact::touching);  // through an edge
+  EXPECT_EQ(seg({0, 0, -1}, {0, 0, 1}), Contact::touching);          // through a vertex
+  EXPECT_EQ(seg({0.2, 0.2, 0}, {0.2, 0.2, 1}), Contact::touching);   // endpoint on the face
+  EXPECT_EQ(seg({2, 2, -1}, {2, 2, 1}), Contact::none);              // misses
+  EXPECT_EQ(seg({0.2, 0.2, 0.5}, {0.3, 0.2, 0.5}), Contact::none);   // parallel, above
+  EXPECT_EQ(seg({-1, 0.2, 0}, {2, 0.2, 0}), Contact::crossing);      // coplanar, across
+  EXPECT_EQ(seg({-1, 0, 0}, {2, 0, 0}), Contact::touching);          // coplanar, along an edge
+  EXPECT_EQ(seg({0, 0, 0}, {0.5, 0.5, 0}), Contact::crossing);       // vertex to opposite edge
+  EXPECT_EQ(seg({1, 0, 0}, {0, 1, 0}), Contact::touching);           // the edge itself
+  EXPECT_EQ(seg({-1, -1, 0}, {-2, 3, 0}), Contact::none);            // coplanar, apart
+  EXPECT_EQ(seg({0.2, 0.2, 0}, {0.3, 0.2, 0}), Contact::crossing);   // inside the face
 }
 
 TEST(SegmentTriangle3d, DegenerateTriangleCanOnlyBeTouched) {
@@ -146,14 +146,14 @@ TEST(TriangleTriangle3d, ClassifiesEveryKindOfContact) {
   };
   const std::array<P, 3> base = {P{0, 0, 0}, P{2, 0, 0}, P{0, 2, 0}};
   EXPECT_EQ(tt(base, {P{0.5, 0.5, -1}, P{0.5, 0.5, 1}, P{3, 3, 0.1}}), Contact::crossing);  // cut
-  EXPECT_EQ(tt(base, {P{0, 0, 0}, P{2, 0, 0}, P{1, 1, 1}}), Contact::touching);   // hinge edge
+  EXPECT_EQ(tt(base, {P{0, 0, 0}, P{2, 0, 0}, P{1, 1, 1}}), Contact::touching);     // hinge edge
   EXPECT_EQ(tt(base, {P{0, 0, 0}, P{-1, -1, 1}, P{-1, 0, 2}}), Contact::touching);  // a vertex
   EXPECT_EQ(tt(base, {P{1, 1, 0}, P{3, 1, 0}, P{1, 3, 0}}), Contact::touching);  // vertex on edge
   EXPECT_EQ(tt(base, {P{0.5, 0.5, 0}, P{3, 0.5, 0}, P{0.5, 3, 0}}), Contact::crossing);  // overlap
-  EXPECT_EQ(tt(base, {P{2, 0, 0}, P{0, 0, 0}, P{1, -1, 0}}), Contact::touching);  // side by side
-  EXPECT_EQ(tt(base, base), Contact::crossing);                                   // identical
-  EXPECT_EQ(tt(base, {P{0, 0, 0}, P{2, 0, 0}, P{1, 1, 0}}), Contact::crossing);   // nested
-  EXPECT_EQ(tt(base, {P{5, 5, 5}, P{6, 5, 5}, P{5, 6, 5}}), Contact::none);       // apart
+  EXPECT_EQ(tt(base, {P{2, 0, 0}, P{0, 0, 0}, P{1, -1, 0}}), Contact::touching);     // side by side
+  EXPECT_EQ(tt(base, base), Contact::crossing);                                      // identical
+  EXPECT_EQ(tt(base, {P{0, 0, 0}, P{2, 0, 0}, P{1, 1, 0}}), Contact::crossing);      // nested
+  EXPECT_EQ(tt(base, {P{5, 5, 5}, P{6, 5, 5}, P{5, 6, 5}}), Contact::none);          // apart
   EXPECT_EQ(tt(base, {P{0.5, 0.5, 1}, P{1, 0.5, 1}, P{0.5, 1, 1}}), Contact::none);  // parallel
 }
 

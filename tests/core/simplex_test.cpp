@@ -1,6 +1,6 @@
+#include <gtest/gtest.h>
 #include <aftmesh/core/predicates.hpp>
 #include <aftmesh/core/simplex.hpp>
-#include <gtest/gtest.h>
 
 namespace aftmesh {
 namespace {

@@ -1,5 +1,5 @@
-#include <aftmesh/core/validation.hpp>
 #include <gtest/gtest.h>
+#include <aftmesh/core/validation.hpp>
 
 #include "structured_mesh.hpp"
 

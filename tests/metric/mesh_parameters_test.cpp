@@ -1,9 +1,9 @@
-#include <aftmesh/metric/mesh_parameters.hpp>
 #include <gtest/gtest.h>
+#include <aftmesh/metric/mesh_parameters.hpp>
 
-#include <cmath>
 #include <Eigen/QR>
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 namespace aftmesh {

@@ -1,5 +1,5 @@
-#include <aftmesh/remesh/quality.hpp>
 #include <gtest/gtest.h>
+#include <aftmesh/remesh/quality.hpp>
 
 #include <cmath>
 

@@ -1,7 +1,7 @@
+#include <gtest/gtest.h>
 #include <aftmesh/core/error.hpp>
 #include <aftmesh/core/validation.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
-#include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
@@ -17,7 +17,8 @@ class MeditTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("aftmesh_medit_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("aftmesh_medit_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -76,8 +77,9 @@ TEST_F(MeditTest, ReadingNormalizesOrientation) {
 
 TEST_F(MeditTest, PlanarDimension3FileReadsAs2d) {
   // What Gmsh writes for a 2D mesh: Dimension 3, z = 0, no tetrahedra.
-  const std::string text = "MeshVersionFormatted 2\nDimension\n3\nVertices\n3\n0 0 0 1\n1 0 0 1\n"
-                           "0 1 0 1\nEdges\n3\n1 2 3\n2 3 3\n3 1 4\nTriangles\n1\n1 2 3 1\nEnd\n";
+  const std::string text =
+      "MeshVersionFormatted 2\nDimension\n3\nVertices\n3\n0 0 0 1\n1 0 0 1\n"
+      "0 1 0 1\nEdges\n3\n1 2 3\n2 3 3\n3 1 4\nTriangles\n1\n1 2 3 1\nEnd\n";
   const AnyMesh any = read_mesh(write_text("gmsh.mesh", text));
   ASSERT_TRUE(std::holds_alternative<Mesh2>(any));
   const Mesh2& m = std::get<Mesh2>(any);
@@ -90,7 +92,8 @@ TEST_F(MeditTest, PlanarDimension3FileReadsAs2d) {
 }
 
 TEST_F(MeditTest, ErrorsNameTheFileLineAndProblem) {
-  const std::string head = "MeshVersionFormatted 2\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n";
+  const std::string head =
+      "MeshVersionFormatted 2\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n";
   std::string e = error_of(head + "Triangles\n1\n1 2 4 0\nEnd\n");
   EXPECT_NE(e.find("bad.mesh:line 10: vertex index 4 out of range 1..3"), std::string::npos) << e;
   e = error_of("MeshVersionFormatted 2\nDimension 2\nVertices\n2\n0 zero 0\n");

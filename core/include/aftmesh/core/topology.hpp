@@ -26,8 +26,8 @@ extern template void set_boundary_facets<3>(SimplexMesh<3>&, int);
 namespace aftmesh {
 
 struct OrientationFix {
-  std::size_t cells_flipped = 0;         // negatively oriented cells made positive
-  std::size_t facets_flipped = 0;        // boundary facets turned to face into the domain
+  std::size_t cells_flipped = 0;           // negatively oriented cells made positive
+  std::size_t facets_flipped = 0;          // boundary facets turned to face into the domain
   std::size_t facets_not_on_boundary = 0;  // listed facets that belong to no single cell
 };
 

@@ -38,8 +38,8 @@ struct MeshCheck {
   std::size_t misoriented_boundary_facets = 0;
   std::size_t duplicate_vertices = 0;
   std::size_t unused_vertices = 0;
-  double cell_measure = 0;      // sum of the cells' measures
-  double boundary_measure = 0;  // measure enclosed by the listed boundary facets
+  double cell_measure = 0;            // sum of the cells' measures
+  double boundary_measure = 0;        // measure enclosed by the listed boundary facets
   std::vector<std::string> problems;  // one line per kind, with examples
 
   bool ok() const { return problems.empty(); }

@@ -17,9 +17,7 @@ struct MeshParameters {
   Vector spacings;    // delta_i > 0, ordered smallest first
 
   // Isotropic spacing h.
-  static MeshParameters isotropic(double h) {
-    return {Matrix::Identity(), Vector::Constant(h)};
-  }
+  static MeshParameters isotropic(double h) { return {Matrix::Identity(), Vector::Constant(h)}; }
 };
 
 // T from (alpha, delta), eq. 17.1.

@@ -28,7 +28,7 @@ struct QualityReport {
   std::size_t below_half = 0;                // cells with mean ratio < 0.5
   double min_angle = 0, max_angle = 0;       // degrees: triangle angles or dihedral angles
   double min_edge = 0, mean_edge = 0, max_edge = 0;
-  std::array<std::size_t, 10> histogram{};  // mean ratio in [0,0.1), ..., [0.9,1]
+  std::array<std::size_t, 10> histogram{};        // mean ratio in [0,0.1), ..., [0.9,1]
   std::array<std::size_t, 18> angle_histogram{};  // angles in 10-degree bins
   double measure = 0;                             // area or volume
 };
