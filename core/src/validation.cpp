@@ -121,6 +121,25 @@ MeshCheck check_mesh(const SimplexMesh<Dim>& mesh, const CheckOptions& options) 
     return check;  // nothing further can be computed safely
   }
 
+  // Fields: #entities x components values each.
+  auto check_fields = [&](const std::vector<Field>& fields, std::size_t entities,
+                          const char* what) {
+    for (const Field& f : fields)
+      if (f.components < 1 || f.values.size() != entities * std::size_t(f.components))
+        check.problems.push_back(std::string(what) + " field '" + f.name + "' has " +
+                                 std::to_string(f.values.size()) + " values for " +
+                                 std::to_string(entities) + " entities x " +
+                                 std::to_string(f.components) + " components");
+  };
+  check_fields(mesh.vert_fields, num_verts, "vertex");
+  check_fields(mesh.cell_fields, mesh.num_cells(), "cell");
+  if (!mesh.cell_marker.empty() && mesh.cell_marker.size() != mesh.num_cells())
+    check.problems.push_back("cell_marker has " + std::to_string(mesh.cell_marker.size()) +
+                             " entries for " + std::to_string(mesh.num_cells()) + " cells");
+  if (!mesh.vert_global_id.empty() && mesh.vert_global_id.size() != num_verts)
+    check.problems.push_back("vert_global_id has " + std::to_string(mesh.vert_global_id.size()) +
+                             " entries for " + std::to_string(num_verts) + " vertices");
+
   // Orientation and measure of the cells.
   Problem inverted("inverted cells", ex), flat("flat cells", ex);
   Sum cell_measure;

@@ -98,6 +98,15 @@ TEST(CheckMesh, FindsDuplicateAndUnusedVertices) {
   EXPECT_EQ(check_mesh(n, CheckOptions{.allow_unused_vertices = true}).duplicate_vertices, 0u);
 }
 
+TEST(CheckMesh, FindsFieldsOfTheWrongSize) {
+  Mesh2 m = square_mesh(2);
+  m.vert_fields.push_back({"pressure", FieldKind::scalar, 1, std::vector<double>(9, 1.0)});
+  m.cell_fields.push_back({"velocity", FieldKind::vector, 2, std::vector<double>(8 * 2 - 1)});
+  const MeshCheck c = check_mesh(m);
+  ASSERT_EQ(c.problems.size(), 1u) << c.summary();
+  EXPECT_EQ(c.problems[0], "cell field 'velocity' has 15 values for 8 entities x 2 components");
+}
+
 TEST(CheckMesh, RejectsVertexIdsOutOfRange) {
   Mesh2 m = square_mesh(1);
   m.cell2vert[0] = 99;
