@@ -177,3 +177,137 @@ TEST(PointInSimplex, InsideOnBoundaryOutside) {
 
 }  // namespace
 }  // namespace aftmesh::predicates
+
+namespace aftmesh::predicates {
+namespace {
+
+// On a 4-point integer grid degenerate configurations (shared points, collinear and coplanar
+// sets) are the rule; every classification must be independent of how the objects are written.
+TEST(ContactSymmetry, SegmentSegmentOnAnIntegerGrid) {
+  std::mt19937_64 rng(21);
+  std::uniform_int_distribution<int> g(0, 3);
+  int kinds[3] = {0, 0, 0};
+  for (int t = 0; t < 20000; ++t) {
+    double p[4][2];
+    for (auto& q : p)
+      for (double& x : q) x = g(rng);
+    const Contact c = segment_segment_2d(p[0], p[1], p[2], p[3]);
+    ++kinds[int(c)];
+    ASSERT_EQ(segment_segment_2d(p[1], p[0], p[2], p[3]), c);
+    ASSERT_EQ(segment_segment_2d(p[0], p[1], p[3], p[2]), c);
+    ASSERT_EQ(segment_segment_2d(p[2], p[3], p[0], p[1]), c);
+  }
+  for (int k : kinds) EXPECT_GT(k, 1000);  // every kind is well represented
+}
+
+TEST(ContactSymmetry, SegmentTriangleAndTriangleTriangleOnAnIntegerGrid) {
+  std::mt19937_64 rng(22);
+  std::uniform_int_distribution<int> g(0, 2);
+  int kinds[3] = {0, 0, 0};
+  for (int t = 0; t < 20000; ++t) {
+    double p[6][3];
+    for (auto& q : p)
+      for (double& x : q) x = g(rng);
+    // Half the cases in the plane z = 0, where the coplanar branches run.
+    if (t % 2)
+      for (auto& q : p) q[2] = 0;
+    const Contact c = segment_triangle_3d(p[0], p[1], p[2], p[3], p[4]);
+    ++kinds[int(c)];
+    ASSERT_EQ(segment_triangle_3d(p[1], p[0], p[2], p[3], p[4]), c) << t;
+    ASSERT_EQ(segment_triangle_3d(p[0], p[1], p[3], p[4], p[2]), c) << t;
+    ASSERT_EQ(segment_triangle_3d(p[0], p[1], p[2], p[4], p[3]), c) << t;
+    const std::array<const double*, 3> a = {p[0], p[1], p[2]}, b = {p[3], p[4], p[5]};
+    const Contact d = triangle_triangle_3d(a, b);
+    ASSERT_EQ(triangle_triangle_3d(b, a), d) << t;
+    ASSERT_EQ(triangle_triangle_3d({p[1], p[2], p[0]}, {p[5], p[4], p[3]}), d) << t;
+  }
+  for (int k : kinds) EXPECT_GT(k, 1000);
+}
+
+// A segment that crosses a triangle's interior also crosses (or touches) any triangle that
+// contains that one and shares its plane: coarse consistency between the 2D and 3D paths.
+TEST(ContactSymmetry, CoplanarSegmentTriangleAgreesWith2d) {
+  std::mt19937_64 rng(23);
+  std::uniform_int_distribution<int> g(0, 3);
+  for (int t = 0; t < 20000; ++t) {
+    double p[5][2];
+    for (auto& q : p)
+      for (double& x : q) x = g(rng);
+    double s[5][3];
+    for (int i = 0; i < 5; ++i) s[i][0] = p[i][0], s[i][1] = p[i][1], s[i][2] = 1.5;
+    const Contact c3 = segment_triangle_3d(s[0], s[1], s[2], s[3], s[4]);
+    // The same, in a tilted plane: x, y, x + 2y (exact on integers).
+    double u[5][3];
+    for (int i = 0; i < 5; ++i)
+      u[i][0] = p[i][0], u[i][1] = p[i][1], u[i][2] = p[i][0] + 2 * p[i][1];
+    ASSERT_EQ(segment_triangle_3d(u[0], u[1], u[2], u[3], u[4]), c3) << t;
+    // Contact with the triangle implies contact with one of its sides or an endpoint inside.
+    if (c3 != Contact::none && orient2d(p[2], p[3], p[4]) != 0) {
+      Contact side = Contact::none;
+      for (int e = 0; e < 3; ++e)
+        side = std::max(side, segment_segment_2d(p[0], p[1], p[2 + e], p[2 + (e + 1) % 3]));
+      const bool inside = point_in_triangle(p[0], p[2], p[3], p[4]) != Location::outside ||
+                          point_in_triangle(p[0], p[2], p[4], p[3]) != Location::outside;
+      ASSERT_TRUE(side != Contact::none || inside) << t;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace aftmesh::predicates
+
+namespace aftmesh::predicates {
+namespace {
+
+// An independent oracle for the transversal case: on integer points, solve
+// p + s (q - p) = a + u (b - a) + v (c - a) exactly by Cramer's rule in integers.
+TEST(SegmentTriangle3d, MatchesAnExactRationalOracleWhenTransversal) {
+  std::mt19937_64 rng(24);
+  std::uniform_int_distribution<int> g(-2, 2);
+  int checked = 0, kinds[3] = {0, 0, 0};
+  for (int t = 0; t < 50000; ++t) {
+    long long P[5][3];
+    double D[5][3];
+    for (int i = 0; i < 5; ++i)
+      for (int k = 0; k < 3; ++k) D[i][k] = double(P[i][k] = g(rng));
+    // Columns: (q - p), -(b - a), -(c - a); right-hand side a - p.
+    long long m[3][3], r[3];
+    for (int k = 0; k < 3; ++k) {
+      m[k][0] = P[1][k] - P[0][k];
+      m[k][1] = -(P[3][k] - P[2][k]);
+      m[k][2] = -(P[4][k] - P[2][k]);
+      r[k] = P[2][k] - P[0][k];
+    }
+    auto det = [](long long x[3][3]) {
+      return x[0][0] * (x[1][1] * x[2][2] - x[1][2] * x[2][1]) -
+             x[0][1] * (x[1][0] * x[2][2] - x[1][2] * x[2][0]) +
+             x[0][2] * (x[1][0] * x[2][1] - x[1][1] * x[2][0]);
+    };
+    long long d = det(m);
+    if (d == 0) continue;  // parallel or degenerate: not this oracle's case
+    long long num[3];
+    for (int col = 0; col < 3; ++col) {
+      long long x[3][3];
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) x[i][j] = j == col ? r[i] : m[i][j];
+      num[col] = det(x);
+    }
+    if (d < 0) {
+      d = -d;
+      for (long long& n : num) n = -n;
+    }
+    const long long s = num[0], u = num[1], v = num[2], w = d - u - v;  // all over d
+    Contact want = Contact::none;
+    if (s >= 0 && s <= d && u >= 0 && v >= 0 && w >= 0) {
+      want = (s > 0 && s < d && u > 0 && v > 0 && w > 0) ? Contact::crossing : Contact::touching;
+    }
+    ASSERT_EQ(segment_triangle_3d(D[0], D[1], D[2], D[3], D[4]), want) << "case " << t;
+    ++checked;
+    ++kinds[int(want)];
+  }
+  EXPECT_GT(checked, 20000);
+  for (int k : kinds) EXPECT_GT(k, 500);
+}
+
+}  // namespace
+}  // namespace aftmesh::predicates
