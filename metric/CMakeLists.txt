@@ -1,5 +1,7 @@
-# aftmesh::metric — mesh parameters, the transformation T and (from #3 on) interpolation,
-# intersection, background meshes, sources and solution-based metrics.
+# aftmesh::metric — the chapter's mesh control (17.3.5–17.3.9): mesh parameters and T,
+# interpolation, intersection, background mesh, sources, size fields and their JSON file;
+# solution-based metrics (#6) later.
 aftmesh_add_module(metric
-  SOURCES src/mesh_parameters.cpp
-  PUBLIC_DEPS aftmesh::core Eigen3::Eigen)
+  SOURCES src/mesh_parameters.cpp src/interpolation.cpp src/sources.cpp
+    src/background_mesh.cpp src/size_field.cpp src/mesh_control.cpp
+  PUBLIC_DEPS aftmesh::core Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -24,6 +24,24 @@ std::vector<std::array<Id, Dim>> boundary_facets(const SimplexMesh<Dim>& mesh) {
 }
 
 template <int Dim>
+std::vector<Id> cell_neighbours(const SimplexMesh<Dim>& mesh) {
+  const auto facets = detail::sorted_cell_facets(mesh);
+  std::vector<Id> cell2cell(std::size_t(mesh.num_cells()) * (Dim + 1), no_id);
+  for (std::size_t i = 0; i < facets.size();) {
+    std::size_t j = i + 1;
+    while (j < facets.size() && facets[j].key == facets[i].key) ++j;
+    if (j - i == 2) {
+      const auto& a = facets[i];
+      const auto& b = facets[i + 1];
+      cell2cell[std::size_t(a.cell) * (Dim + 1) + a.local] = b.cell;
+      cell2cell[std::size_t(b.cell) * (Dim + 1) + b.local] = a.cell;
+    }
+    i = j;
+  }
+  return cell2cell;
+}
+
+template <int Dim>
 void set_boundary_facets(SimplexMesh<Dim>& mesh, int marker) {
   mesh.facet2vert.clear();
   mesh.facet_marker.clear();
@@ -73,6 +91,8 @@ template OrientationFix orient_cells_and_facets<2>(SimplexMesh<2>&);
 template OrientationFix orient_cells_and_facets<3>(SimplexMesh<3>&);
 template std::vector<std::array<Id, 2>> boundary_facets<2>(const SimplexMesh<2>&);
 template std::vector<std::array<Id, 3>> boundary_facets<3>(const SimplexMesh<3>&);
+template std::vector<Id> cell_neighbours<2>(const SimplexMesh<2>&);
+template std::vector<Id> cell_neighbours<3>(const SimplexMesh<3>&);
 template void set_boundary_facets<2>(SimplexMesh<2>&, int);
 template void set_boundary_facets<3>(SimplexMesh<3>&, int);
 

@@ -117,3 +117,41 @@ TEST(CheckMesh, RejectsVertexIdsOutOfRange) {
 
 }  // namespace
 }  // namespace aftmesh
+
+#include <aftmesh/core/simplex.hpp>
+#include <aftmesh/core/topology.hpp>
+
+namespace aftmesh {
+namespace {
+
+// Each neighbour relation is symmetric and the two cells share the facet's vertices.
+template <int Dim>
+void neighbours_are_consistent(const SimplexMesh<Dim>& m, std::size_t expected_boundary) {
+  const std::vector<Id> n = cell_neighbours(m);
+  std::size_t boundary = 0;
+  for (Id c = 0; c < m.num_cells(); ++c)
+    for (int i = 0; i <= Dim; ++i) {
+      const Id d = n[c * (Dim + 1) + i];
+      if (d == no_id) {
+        ++boundary;
+        continue;
+      }
+      int back = 0;
+      for (int j = 0; j <= Dim; ++j) back += n[d * (Dim + 1) + j] == c;
+      ASSERT_EQ(back, 1);
+      for (int k = 0; k < Dim; ++k) {
+        const Id v = m.cell(c)[SimplexNumbering<Dim>::facet[i][k]];
+        const auto dv = m.cell(d);
+        ASSERT_NE(std::find(dv.begin(), dv.end(), v), dv.end());
+      }
+    }
+  EXPECT_EQ(boundary, expected_boundary);
+}
+
+TEST(Topology, NeighboursOfStructuredMeshes) {
+  neighbours_are_consistent(test::square_mesh(5), 20);
+  neighbours_are_consistent(test::cube_mesh(3), 6 * 9 * 2);
+}
+
+}  // namespace
+}  // namespace aftmesh

@@ -12,12 +12,19 @@ namespace aftmesh {
 template <int Dim>
 std::vector<std::array<Id, Dim>> boundary_facets(const SimplexMesh<Dim>& mesh);
 
+// cell2cell[c * (Dim+1) + i]: the cell across facet i of cell c (simplex.hpp), or no_id on the
+// boundary (or where a facet is shared by more than two cells: a broken mesh).
+template <int Dim>
+std::vector<Id> cell_neighbours(const SimplexMesh<Dim>& mesh);
+
 // Replaces mesh.facet2vert by boundary_facets(mesh), every facet with `marker`.
 template <int Dim>
 void set_boundary_facets(SimplexMesh<Dim>& mesh, int marker);
 
 extern template std::vector<std::array<Id, 2>> boundary_facets<2>(const SimplexMesh<2>&);
 extern template std::vector<std::array<Id, 3>> boundary_facets<3>(const SimplexMesh<3>&);
+extern template std::vector<Id> cell_neighbours<2>(const SimplexMesh<2>&);
+extern template std::vector<Id> cell_neighbours<3>(const SimplexMesh<3>&);
 extern template void set_boundary_facets<2>(SimplexMesh<2>&, int);
 extern template void set_boundary_facets<3>(SimplexMesh<3>&, int);
 

@@ -1,0 +1,255 @@
+#include <aftmesh/core/error.hpp>
+#include <aftmesh/core/predicates.hpp>
+#include <aftmesh/core/simplex.hpp>
+#include <aftmesh/core/topology.hpp>
+#include <aftmesh/core/validation.hpp>
+#include <aftmesh/metric/background_mesh.hpp>
+#include <aftmesh/metric/sources.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace aftmesh {
+namespace {
+
+template <int Dim>
+using Box = std::array<double, Dim>;
+
+template <int Dim>
+std::pair<Box<Dim>, Box<Dim>> mesh_bounds(const SimplexMesh<Dim>& m) {
+  Box<Dim> lo, hi;
+  lo.fill(0);
+  hi.fill(1);
+  if (m.num_verts() == 0) return {lo, hi};
+  for (int k = 0; k < Dim; ++k) lo[k] = hi[k] = m.coords[k];
+  for (Id v = 0; v < m.num_verts(); ++v)
+    for (int k = 0; k < Dim; ++k) {
+      lo[k] = std::min(lo[k], m.point(v)[k]);
+      hi[k] = std::max(hi[k], m.point(v)[k]);
+    }
+  return {lo, hi};
+}
+
+template <int Dim>
+double orient(const std::array<const double*, Dim + 1>& p) {
+  if constexpr (Dim == 2) {
+    return predicates::orient2d(p[0], p[1], p[2]);
+  } else {
+    return predicates::orient3d(p[0], p[1], p[2], p[3]);
+  }
+}
+
+}  // namespace
+
+template <int Dim>
+BackgroundMesh<Dim>::BackgroundMesh(SimplexMesh<Dim> mesh, std::vector<NodalMetric<Dim>> nodal,
+                                    const std::string& source, Orientation orientation)
+    : mesh_(std::move(mesh)),
+      nodal_(std::move(nodal)),
+      cell_tree_(mesh_bounds(mesh_).first, mesh_bounds(mesh_).second),
+      boundary_tree_(mesh_bounds(mesh_).first, mesh_bounds(mesh_).second) {
+  if (mesh_.num_cells() == 0) throw InputError(source, "", "the background mesh has no elements");
+  if (nodal_.size() != mesh_.num_verts())
+    throw InputError(source, "",
+                     std::to_string(nodal_.size()) + " nodal metrics for " +
+                         std::to_string(mesh_.num_verts()) + " nodes");
+  for (Id c = 0; c < mesh_.num_cells(); ++c)
+    for (Id v : mesh_.cell(c))
+      if (v >= mesh_.num_verts())
+        throw InputError(source, "element " + std::to_string(c),
+                         "node " + std::to_string(v) + " does not exist (" +
+                             std::to_string(mesh_.num_verts()) + " nodes)");
+  for (Id v = 0; v < mesh_.num_verts(); ++v) {
+    if (!mesh_.point(v).allFinite())
+      throw InputError(source, "node " + std::to_string(v), "coordinates are not finite");
+    const std::string problem = metric_problem<Dim>(nodal_[v].t);
+    if (!problem.empty())
+      throw InputError(source, "node " + std::to_string(v), "transformation: " + problem);
+  }
+  if (orientation == Orientation::normalize) orient_cells_and_facets(mesh_);
+  for (Id c = 0; c < mesh_.num_cells(); ++c) {
+    std::array<const double*, Dim + 1> p;
+    for (int k = 0; k <= Dim; ++k) p[k] = mesh_.point_data(mesh_.cell(c)[k]);
+    const double o = orient<Dim>(p);
+    if (o > 0) continue;
+    std::string nodes;
+    for (Id v : mesh_.cell(c)) {
+      if (!nodes.empty()) nodes.append(", ");
+      nodes.append(std::to_string(v));
+    }
+    if (o == 0)
+      throw InputError(source, "element " + std::to_string(c),
+                       "flat element (nodes " + nodes + "): zero " + (Dim == 2 ? "area" : "volume"));
+    throw InputError(source, "element " + std::to_string(c),
+                     "inverted element (nodes " + nodes + "): list its nodes " +
+                         (Dim == 2 ? "counter-clockwise" : "with a positive volume"));
+  }
+  cell2cell_ = cell_neighbours(mesh_);
+  double size_sum = 0;
+  for (Id c = 0; c < mesh_.num_cells(); ++c) {
+    Box<Dim> lo, hi;
+    for (int k = 0; k < Dim; ++k) lo[k] = hi[k] = mesh_.point(mesh_.cell(c)[0])[k];
+    for (Id v : mesh_.cell(c))
+      for (int k = 0; k < Dim; ++k) {
+        lo[k] = std::min(lo[k], mesh_.point(v)[k]);
+        hi[k] = std::max(hi[k], mesh_.point(v)[k]);
+      }
+    cell_tree_.insert(c, lo, hi);
+    for (int i = 0; i <= Dim; ++i) {
+      if (cell2cell_[std::size_t(c) * (Dim + 1) + i] != no_id) continue;
+      Box<Dim> flo, fhi;
+      const Id first = mesh_.cell(c)[SimplexNumbering<Dim>::facet[i][0]];
+      for (int k = 0; k < Dim; ++k) flo[k] = fhi[k] = mesh_.point(first)[k];
+      for (int j = 0; j < Dim; ++j) {
+        const Id v = mesh_.cell(c)[SimplexNumbering<Dim>::facet[i][j]];
+        for (int k = 0; k < Dim; ++k) {
+          flo[k] = std::min(flo[k], mesh_.point(v)[k]);
+          fhi[k] = std::max(fhi[k], mesh_.point(v)[k]);
+        }
+      }
+      double diag = 0;
+      for (int k = 0; k < Dim; ++k) diag += (fhi[k] - flo[k]) * (fhi[k] - flo[k]);
+      size_sum += std::sqrt(diag);
+      boundary_tree_.insert(Id(boundary_.size()), flo, fhi);
+      boundary_.push_back({c, i});
+    }
+  }
+  if (!boundary_.empty()) typical_facet_size_ = std::max(size_sum / double(boundary_.size()), 1e-300);
+}
+
+template <int Dim>
+typename BackgroundMesh<Dim>::Location BackgroundMesh<Dim>::finish(const Vector<Dim>& x, Id cell,
+                                                                   int steps) const {
+  Location loc;
+  loc.cell = cell;
+  loc.inside = true;
+  loc.walk_steps = steps;
+  std::array<const double*, Dim + 1> p;
+  for (int k = 0; k <= Dim; ++k) p[k] = mesh_.point_data(mesh_.cell(cell)[k]);
+  const double whole = signed_measure<Dim>(p);
+  double sum = 0;
+  for (int k = 0; k <= Dim; ++k) {
+    std::array<const double*, Dim + 1> q = p;
+    q[k] = x.data();
+    // Rounding can make a weight slightly negative on a facet: clamp, then renormalize.
+    loc.weights[k] = std::max(0.0, signed_measure<Dim>(q) / whole);
+    sum += loc.weights[k];
+  }
+  for (double& w : loc.weights) w /= sum;
+  return loc;
+}
+
+template <int Dim>
+typename BackgroundMesh<Dim>::Location BackgroundMesh<Dim>::locate(const Vector<Dim>& x,
+                                                                   Id* hint) const {
+  // The fast path: walk towards x from the last hit, crossing a facet that has x on its far
+  // side; the facet tried first rotates with the step so that the walk cannot cycle for long.
+  static constexpr int max_steps = 256;
+  if (hint && *hint < mesh_.num_cells()) {
+    Id c = *hint;
+    for (int step = 0; step < max_steps; ++step) {
+      int exit = -1;
+      for (int t = 0; t <= Dim && exit < 0; ++t) {
+        const int i = (t + step) % (Dim + 1);
+        std::array<const double*, Dim + 1> p;
+        for (int k = 0; k < Dim; ++k)
+          p[k] = mesh_.point_data(mesh_.cell(c)[SimplexNumbering<Dim>::facet[i][k]]);
+        p[Dim] = x.data();
+        if (orient<Dim>(p) < 0) exit = i;
+      }
+      if (exit < 0) {
+        *hint = c;
+        return finish(x, c, step);
+      }
+      const Id next = cell2cell_[std::size_t(c) * (Dim + 1) + exit];
+      if (next == no_id) break;  // left the mesh: x is outside, or beyond a concave part
+      c = next;
+    }
+  }
+  // The search: cells whose box holds x, tested exactly; the lowest id wins on shared facets.
+  Box<Dim> at;
+  for (int k = 0; k < Dim; ++k) at[k] = x[k];
+  Id found = no_id;
+  cell_tree_.overlapping(at, at, [&](Id c) {
+    if (found != no_id && c > found) return;
+    const auto cv = mesh_.cell(c);
+    predicates::Location where;
+    if constexpr (Dim == 2) {
+      where = predicates::point_in_triangle(x.data(), mesh_.point_data(cv[0]),
+                                            mesh_.point_data(cv[1]), mesh_.point_data(cv[2]));
+    } else {
+      where = predicates::point_in_tetrahedron(x.data(), mesh_.point_data(cv[0]),
+                                               mesh_.point_data(cv[1]), mesh_.point_data(cv[2]),
+                                               mesh_.point_data(cv[3]));
+    }
+    if (where != predicates::Location::outside) found = c;
+  });
+  if (found != no_id) {
+    if (hint) *hint = found;
+    return finish(x, found, -1);
+  }
+  Location loc = nearest_on_boundary(x);
+  if (hint) *hint = loc.cell;
+  return loc;
+}
+
+template <int Dim>
+typename BackgroundMesh<Dim>::Location BackgroundMesh<Dim>::nearest_on_boundary(
+    const Vector<Dim>& x) const {
+  // Search boxes of growing radius r: once the best facet found is within r, no facet outside
+  // the box can be closer.
+  Location best;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (double r = typical_facet_size_;; r *= 2) {
+    Box<Dim> lo, hi;
+    for (int k = 0; k < Dim; ++k) {
+      lo[k] = x[k] - r;
+      hi[k] = x[k] + r;
+    }
+    boundary_tree_.overlapping(lo, hi, [&](Id b) {
+      const auto [c, i] = boundary_[b];
+      const auto& local = SimplexNumbering<Dim>::facet[i];
+      const auto cv = mesh_.cell(c);
+      std::array<double, Dim + 1> w{};
+      Vector<Dim> y;
+      if constexpr (Dim == 2) {
+        const auto s = closest_on_segment<2>(x, mesh_.point(cv[local[0]]), mesh_.point(cv[local[1]]));
+        w[local[0]] = s[0];
+        w[local[1]] = s[1];
+        y = s[0] * mesh_.point(cv[local[0]]) + s[1] * mesh_.point(cv[local[1]]);
+      } else {
+        const auto s = closest_on_triangle<3>(x, mesh_.point(cv[local[0]]),
+                                              mesh_.point(cv[local[1]]), mesh_.point(cv[local[2]]));
+        for (int k = 0; k < 3; ++k) w[local[k]] = s[k];
+        y = s[0] * mesh_.point(cv[local[0]]) + s[1] * mesh_.point(cv[local[1]]) +
+            s[2] * mesh_.point(cv[local[2]]);
+      }
+      const double d2 = (y - x).squaredNorm();
+      if (d2 < best_d2 || (d2 == best_d2 && c < best.cell)) {
+        best_d2 = d2;
+        best.cell = c;
+        best.weights = w;
+      }
+    });
+    if (best.cell != no_id && best_d2 <= r * r) break;
+    if (!std::isfinite(r)) break;
+  }
+  if (best.cell == no_id) throw WorkError("background mesh: cannot locate a point with non-finite coordinates");
+  best.inside = false;
+  return best;
+}
+
+template <int Dim>
+Matrix<Dim> BackgroundMesh<Dim>::transformation(const Vector<Dim>& x, Interpolation mode,
+                                                Id* hint) const {
+  const Location loc = locate(x, hint);
+  std::array<const NodalMetric<Dim>*, Dim + 1> nodes;
+  for (int k = 0; k <= Dim; ++k) nodes[k] = &nodal_[mesh_.cell(loc.cell)[k]];
+  return interpolate<Dim>(nodes, loc.weights, mode);
+}
+
+template class BackgroundMesh<2>;
+template class BackgroundMesh<3>;
+
+}  // namespace aftmesh
