@@ -13,7 +13,9 @@ endfunction()
 aftmesh_add_test(core_tests core
   core/predicates_test.cpp core/adt_test.cpp core/bucket_grid_test.cpp core/validation_test.cpp
   core/simplex_test.cpp)
-aftmesh_add_test(metric_tests metric metric/mesh_parameters_test.cpp)
+aftmesh_add_test(metric_tests metric metric/mesh_parameters_test.cpp
+  metric/interpolation_test.cpp metric/sources_test.cpp metric/background_mesh_test.cpp
+  metric/mesh_control_test.cpp)
 aftmesh_add_test(remesh_tests remesh remesh/quality_test.cpp)
 aftmesh_add_test(solver_io_tests solver_io solver_io/medit_test.cpp)
 
