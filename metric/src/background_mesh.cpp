@@ -48,6 +48,7 @@ BackgroundMesh<Dim>::BackgroundMesh(SimplexMesh<Dim> mesh, std::vector<NodalMetr
     : mesh_(std::move(mesh)),
       nodal_(std::move(nodal)),
       cell_tree_(mesh_bounds(mesh_).first, mesh_bounds(mesh_).second),
+      centroid_tree_(mesh_bounds(mesh_).first, mesh_bounds(mesh_).second),
       boundary_tree_(mesh_bounds(mesh_).first, mesh_bounds(mesh_).second) {
   if (mesh_.num_cells() == 0) throw InputError(source, "", "the background mesh has no elements");
   if (nodal_.size() != mesh_.num_verts())
@@ -86,7 +87,7 @@ BackgroundMesh<Dim>::BackgroundMesh(SimplexMesh<Dim> mesh, std::vector<NodalMetr
                          (Dim == 2 ? "counter-clockwise" : "with a positive volume"));
   }
   cell2cell_ = cell_neighbours(mesh_);
-  double size_sum = 0;
+  double size_sum = 0, cell_size_sum = 0;
   for (Id c = 0; c < mesh_.num_cells(); ++c) {
     Box<Dim> lo, hi;
     for (int k = 0; k < Dim; ++k) lo[k] = hi[k] = mesh_.point(mesh_.cell(c)[0])[k];
@@ -96,6 +97,13 @@ BackgroundMesh<Dim>::BackgroundMesh(SimplexMesh<Dim> mesh, std::vector<NodalMetr
         hi[k] = std::max(hi[k], mesh_.point(v)[k]);
       }
     cell_tree_.insert(c, lo, hi);
+    typename AlternatingDigitalTree<Dim>::Point centroid{};
+    for (Id v : mesh_.cell(c))
+      for (int k = 0; k < Dim; ++k) centroid[k] += mesh_.point(v)[k] / (Dim + 1);
+    centroid_tree_.insert(c, centroid);
+    double cell_diag = 0;
+    for (int k = 0; k < Dim; ++k) cell_diag += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+    cell_size_sum += std::sqrt(cell_diag);
     for (int i = 0; i <= Dim; ++i) {
       if (cell2cell_[std::size_t(c) * (Dim + 1) + i] != no_id) continue;
       Box<Dim> flo, fhi;
@@ -116,6 +124,7 @@ BackgroundMesh<Dim>::BackgroundMesh(SimplexMesh<Dim> mesh, std::vector<NodalMetr
     }
   }
   if (!boundary_.empty()) typical_facet_size_ = std::max(size_sum / double(boundary_.size()), 1e-300);
+  typical_cell_size_ = std::max(cell_size_sum / double(mesh_.num_cells()), 1e-300);
 }
 
 template <int Dim>
@@ -141,30 +150,71 @@ typename BackgroundMesh<Dim>::Location BackgroundMesh<Dim>::finish(const Vector<
 }
 
 template <int Dim>
+Id BackgroundMesh<Dim>::walk(const Vector<Dim>& x, Id c, int& steps) const {
+  // Cross a facet that has x on its far side; the facet tried first rotates with the step so
+  // that the walk cannot cycle for long in a mesh that is not Delaunay.
+  static constexpr int max_steps = 512;
+  for (; steps < max_steps; ++steps) {
+    int exit = -1;
+    for (int t = 0; t <= Dim && exit < 0; ++t) {
+      const int i = (t + steps) % (Dim + 1);
+      std::array<const double*, Dim + 1> p;
+      for (int k = 0; k < Dim; ++k)
+        p[k] = mesh_.point_data(mesh_.cell(c)[SimplexNumbering<Dim>::facet[i][k]]);
+      p[Dim] = x.data();
+      if (orient<Dim>(p) < 0) exit = i;
+    }
+    if (exit < 0) return c;
+    const Id next = cell2cell_[std::size_t(c) * (Dim + 1) + exit];
+    if (next == no_id) return no_id;  // left the mesh: x is outside, or beyond a concave part
+    c = next;
+  }
+  return no_id;
+}
+
+template <int Dim>
+Id BackgroundMesh<Dim>::nearby_cell(const Vector<Dim>& x) const {
+  // The nearest centroid among those in a box around x, the box growing until one is found.
+  typename AlternatingDigitalTree<Dim>::Point lo, hi;
+  Id best = no_id;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (double r = 0.25 * typical_cell_size_; best == no_id && std::isfinite(r); r *= 2) {
+    for (int k = 0; k < Dim; ++k) {
+      lo[k] = x[k] - r;
+      hi[k] = x[k] + r;
+    }
+    centroid_tree_.search(lo, hi, [&](Id c, const auto& y) {
+      double d2 = 0;
+      for (int k = 0; k < Dim; ++k) d2 += (y[k] - x[k]) * (y[k] - x[k]);
+      if (d2 < best_d2 || (d2 == best_d2 && c < best)) {
+        best_d2 = d2;
+        best = c;
+      }
+    });
+  }
+  return best;
+}
+
+template <int Dim>
 typename BackgroundMesh<Dim>::Location BackgroundMesh<Dim>::locate(const Vector<Dim>& x,
                                                                    Id* hint) const {
-  // The fast path: walk towards x from the last hit, crossing a facet that has x on its far
-  // side; the facet tried first rotates with the step so that the walk cannot cycle for long.
-  static constexpr int max_steps = 256;
+  int steps = 0;
   if (hint && *hint < mesh_.num_cells()) {
-    Id c = *hint;
-    for (int step = 0; step < max_steps; ++step) {
-      int exit = -1;
-      for (int t = 0; t <= Dim && exit < 0; ++t) {
-        const int i = (t + step) % (Dim + 1);
-        std::array<const double*, Dim + 1> p;
-        for (int k = 0; k < Dim; ++k)
-          p[k] = mesh_.point_data(mesh_.cell(c)[SimplexNumbering<Dim>::facet[i][k]]);
-        p[Dim] = x.data();
-        if (orient<Dim>(p) < 0) exit = i;
+    const Id c = walk(x, *hint, steps);
+    if (c != no_id) {
+      *hint = c;
+      return finish(x, c, steps);
+    }
+  }
+  if (x.allFinite()) {
+    const Id start = nearby_cell(x);
+    if (start != no_id) {
+      int more = 0;
+      const Id c = walk(x, start, more);
+      if (c != no_id) {
+        if (hint) *hint = c;
+        return finish(x, c, steps + more);
       }
-      if (exit < 0) {
-        *hint = c;
-        return finish(x, c, step);
-      }
-      const Id next = cell2cell_[std::size_t(c) * (Dim + 1) + exit];
-      if (next == no_id) break;  // left the mesh: x is outside, or beyond a concave part
-      c = next;
     }
   }
   // The search: cells whose box holds x, tested exactly; the lowest id wins on shared facets.

@@ -4,8 +4,11 @@
 // background mesh, so it is built from any SimplexMesh with one metric per vertex.
 //
 // Point location: a walk from the caller's last hit (the fast path: a front asks about nearby
-// points one after another), then a search of the elements' bounding boxes in the ADT (17.4.3)
-// with an exact point-in-simplex test. A point outside the background mesh takes the value at
+// points one after another); without a hint, or when that walk fails, a walk from the cell
+// whose centroid is nearest among those an ADT range search (17.4.2) finds around x; and as
+// the last resort (a walk blocked by a concave boundary) a search of the elements' bounding
+// boxes in the ADT (17.4.3) with an exact point-in-simplex test. Every walk step is decided by
+// exact orientation predicates. A point outside the background mesh takes the value at
 // the nearest point of the mesh's boundary (the chapter asks the background mesh to cover the
 // domain; this keeps curved boundaries slightly outside a coarse background mesh meshable).
 #include <aftmesh/core/adt.hpp>
@@ -51,6 +54,9 @@ class BackgroundMesh {
 
  private:
   Location finish(const Vector<Dim>& x, Id cell, int steps) const;
+  // Walks from `start` towards x; the cell that holds x, or no_id if the walk leaves the mesh.
+  Id walk(const Vector<Dim>& x, Id start, int& steps) const;
+  Id nearby_cell(const Vector<Dim>& x) const;
   Location nearest_on_boundary(const Vector<Dim>& x) const;
 
   SimplexMesh<Dim> mesh_;
@@ -59,6 +65,8 @@ class BackgroundMesh {
   // Boundary facets as (cell, local facet), and a box tree over them and over the cells.
   std::vector<std::pair<Id, int>> boundary_;
   BoxTree<Dim> cell_tree_;
+  AlternatingDigitalTree<Dim> centroid_tree_;
+  double typical_cell_size_ = 1.0;
   BoxTree<Dim> boundary_tree_;
   double typical_facet_size_ = 1.0;
 };
