@@ -4,8 +4,8 @@
 # With CI set in the environment, `make test` builds with -Werror (preset "ci").
 PRESET ?= $(if $(CI),ci,release)
 JOBS ?= $(shell nproc)
-CASE ?= cases/cylinder/cylinder.mesh
-OUT ?= out/cylinder
+CASE ?= cases/square-hole/domain.json
+OUT ?= out/square-hole
 
 .PHONY: deps build demo test test-asan format format-check clean
 
@@ -18,10 +18,11 @@ build: deps
 
 demo: build
 	@mkdir -p $(OUT)
-	build/$(PRESET)/app/aftmesh quality $(CASE) | tee $(OUT)/quality.txt
-	build/$(PRESET)/app/aftmesh plot $(CASE) -o $(OUT)/mesh.png --title "$(CASE)"
+	build/$(PRESET)/app/aftmesh mesh $(CASE) -o $(OUT)/mesh.mesh
+	build/$(PRESET)/app/aftmesh quality $(OUT)/mesh.mesh | tee $(OUT)/quality.txt
+	build/$(PRESET)/app/aftmesh plot $(OUT)/mesh.mesh -o $(OUT)/mesh.png --title "$(CASE)"
 	@echo
-	@echo "demo: quality report in $(OUT)/quality.txt, picture in $(OUT)/mesh.png"
+	@echo "demo: mesh in $(OUT)/mesh.mesh, quality report in $(OUT)/quality.txt, picture in $(OUT)/mesh.png"
 
 test: build
 	ctest --preset $(PRESET)

@@ -2,6 +2,8 @@
 
 #include <aftmesh/core/error.hpp>
 #include <aftmesh/core/validation.hpp>
+#include <aftmesh/remesh/domain2d.hpp>
+#include <aftmesh/remesh/improve2d.hpp>
 #include <aftmesh/remesh/quality.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
 
@@ -41,6 +43,65 @@ nlohmann::json to_json(const QualityReport& r, const MeshCheck& check) {
 }
 
 }  // namespace
+
+void add_mesh_command(CLI::App& app, Run& run) {
+  struct Options {
+    std::string domain, output;
+    double size = 0;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("mesh", "Mesh a 2D domain with the advancing front (17.3.11)");
+  cmd->add_option("DOMAIN", o->domain, "Domain file (.json, docs/domain.md)")->required();
+  cmd->add_option("-o,--output", o->output, "Mesh to write (.mesh)")->required();
+  cmd->add_option("--size", o->size, "Override the spacing with a uniform isotropic size H")
+      ->check(CLI::PositiveNumber);
+  cmd->callback([o, &run] {
+    run = [o] {
+      Domain2 domain;
+      {
+        Progress progress("reading " + o->domain);
+        domain = read_domain_2d(o->domain);
+      }
+      std::shared_ptr<const SizeField<2>> field = domain.spacing;
+      if (o->size > 0)
+        field = std::make_shared<ConstantSizeField<2>>(MeshParameters<2>::isotropic(o->size));
+      Boundary2 boundary;
+      {
+        Progress progress("discretizing the boundary");
+        boundary = discretize_boundary(domain, *field);
+      }
+      for (const std::string& w : boundary.warnings)
+        std::fprintf(stderr, "aftmesh: warning: %s: %s\n", o->domain.c_str(), w.c_str());
+      Aft2Result result;
+      {
+        Progress progress("generating triangles");
+        result = advance_front_2d(boundary.front, *field);
+      }
+      if (result.status != Aft2Result::Status::done)
+        throw WorkError(o->domain + ": " + result.message);
+      {
+        // 17.3.12: diagonal swapping, then spring smoothing, then swapping once more.
+        Progress progress("improving");
+        swap_diagonals(result.mesh, *field);
+        smooth(result.mesh, 4);
+        swap_diagonals(result.mesh, *field);
+      }
+      CheckOptions check_options;
+      check_options.expected_measure = boundary.area;
+      const MeshCheck check = check_mesh(result.mesh, check_options);
+      if (!check.ok())
+        throw WorkError(o->domain + ": the generated mesh is invalid: " + check.problems.front());
+      {
+        Progress progress("writing " + o->output);
+        write_mesh(o->output, result.mesh);
+      }
+      std::printf("%s: %u vertices, %u triangles, %u boundary sides -> %s\n", o->domain.c_str(),
+                  result.mesh.num_verts(), result.mesh.num_cells(), result.mesh.num_facets(),
+                  o->output.c_str());
+      return 0;
+    };
+  });
+}
 
 void add_quality_command(CLI::App& app, Run& run) {
   struct Options {

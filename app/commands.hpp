@@ -10,6 +10,7 @@ namespace aftmesh::cli {
 
 using Run = std::function<int()>;
 
+void add_mesh_command(CLI::App& app, Run& run);
 void add_quality_command(CLI::App& app, Run& run);
 void add_plot_command(CLI::App& app, Run& run);
 

@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   app.footer("Run 'aftmesh <command> --help' for a command's options.");
 
   aftmesh::cli::Run run;
+  aftmesh::cli::add_mesh_command(app, run);
   aftmesh::cli::add_quality_command(app, run);
   aftmesh::cli::add_plot_command(app, run);
 

@@ -1,5 +1,5 @@
-# aftmesh::remesh — quality measures now; the fronts, the 2D and 3D generators, local
-# operations and the remeshing pipeline as issues #4, #7, #8 and #10 land.
+# aftmesh::remesh — quality measures, 2D domains and curves, the 2D advancing front generator;
+# local operations, 3D and the remeshing pipeline as issues #4, #7, #8 and #10 land.
 aftmesh_add_module(remesh
-  SOURCES src/quality.cpp
+  SOURCES src/quality.cpp src/curve.cpp src/aft2d.cpp src/domain2d.cpp src/improve2d.cpp
   PUBLIC_DEPS aftmesh::metric aftmesh::core)

@@ -80,8 +80,9 @@ BackgroundMesh<Dim>::BackgroundMesh(SimplexMesh<Dim> mesh, std::vector<NodalMetr
       nodes.append(std::to_string(v));
     }
     if (o == 0)
-      throw InputError(source, "element " + std::to_string(c),
-                       "flat element (nodes " + nodes + "): zero " + (Dim == 2 ? "area" : "volume"));
+      throw InputError(
+          source, "element " + std::to_string(c),
+          "flat element (nodes " + nodes + "): zero " + (Dim == 2 ? "area" : "volume"));
     throw InputError(source, "element " + std::to_string(c),
                      "inverted element (nodes " + nodes + "): list its nodes " +
                          (Dim == 2 ? "counter-clockwise" : "with a positive volume"));
@@ -123,7 +124,8 @@ BackgroundMesh<Dim>::BackgroundMesh(SimplexMesh<Dim> mesh, std::vector<NodalMetr
       boundary_.push_back({c, i});
     }
   }
-  if (!boundary_.empty()) typical_facet_size_ = std::max(size_sum / double(boundary_.size()), 1e-300);
+  if (!boundary_.empty())
+    typical_facet_size_ = std::max(size_sum / double(boundary_.size()), 1e-300);
   typical_cell_size_ = std::max(cell_size_sum / double(mesh_.num_cells()), 1e-300);
 }
 
@@ -264,7 +266,8 @@ typename BackgroundMesh<Dim>::Location BackgroundMesh<Dim>::nearest_on_boundary(
       std::array<double, Dim + 1> w{};
       Vector<Dim> y;
       if constexpr (Dim == 2) {
-        const auto s = closest_on_segment<2>(x, mesh_.point(cv[local[0]]), mesh_.point(cv[local[1]]));
+        const auto s =
+            closest_on_segment<2>(x, mesh_.point(cv[local[0]]), mesh_.point(cv[local[1]]));
         w[local[0]] = s[0];
         w[local[1]] = s[1];
         y = s[0] * mesh_.point(cv[local[0]]) + s[1] * mesh_.point(cv[local[1]]);
@@ -285,7 +288,8 @@ typename BackgroundMesh<Dim>::Location BackgroundMesh<Dim>::nearest_on_boundary(
     if (best.cell != no_id && best_d2 <= r * r) break;
     if (!std::isfinite(r)) break;
   }
-  if (best.cell == no_id) throw WorkError("background mesh: cannot locate a point with non-finite coordinates");
+  if (best.cell == no_id)
+    throw WorkError("background mesh: cannot locate a point with non-finite coordinates");
   best.inside = false;
   return best;
 }

@@ -1,5 +1,5 @@
-#include <aftmesh/metric/intersection.hpp>
 #include <aftmesh/metric/interpolation.hpp>
+#include <aftmesh/metric/intersection.hpp>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

@@ -71,7 +71,8 @@ struct Reader {
     // Stored smallest spacing first.
     std::array<int, Dim> order;
     for (int i = 0; i < Dim; ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return p.spacings[a] < p.spacings[b]; });
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return p.spacings[a] < p.spacings[b]; });
     MeshParameters<Dim> sorted;
     for (int i = 0; i < Dim; ++i) {
       sorted.directions.col(i) = p.directions.col(order[i]);
@@ -110,10 +111,13 @@ std::shared_ptr<const BackgroundMesh<Dim>> background_from_json(const json& b, c
     mesh.add_cell(v);
   }
   std::vector<NodalMetric<Dim>> nodal;
-  const int given = int(b.contains("spacing")) + int(b.contains("parameters")) + int(b.contains("metric"));
+  const int given =
+      int(b.contains("spacing")) + int(b.contains("parameters")) + int(b.contains("metric"));
   if (given != 1)
     r.fail("background", "give exactly one of \"spacing\", \"parameters\" or \"metric\" per node");
-  const char* key = b.contains("spacing") ? "spacing" : b.contains("parameters") ? "parameters" : "metric";
+  const char* key = b.contains("spacing")      ? "spacing"
+                    : b.contains("parameters") ? "parameters"
+                                               : "metric";
   const json& values = r.array(b.at(key), "background", key, nodes.size());
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     const std::string place = "background node " + std::to_string(i);
@@ -143,7 +147,8 @@ std::shared_ptr<const SizeField<Dim>> size_field_from_json(const json& spec,
   const Reader r{file};
   if (!spec.is_object()) r.fail("", "a mesh control must be a JSON object");
   if (spec.contains("dimension") && spec.at("dimension") != Dim)
-    r.fail("dimension", "expected " + std::to_string(Dim) + ", found " + spec.at("dimension").dump());
+    r.fail("dimension",
+           "expected " + std::to_string(Dim) + ", found " + spec.at("dimension").dump());
   Interpolation mode = Interpolation::linear_transformation;
   if (spec.contains("interpolation")) {
     const json& m = spec.at("interpolation");
@@ -159,9 +164,11 @@ std::shared_ptr<const SizeField<Dim>> size_field_from_json(const json& spec,
     r.fail("", "give exactly one of \"constant\" or \"background\"");
   std::shared_ptr<const SizeField<Dim>> base;
   if (spec.contains("constant")) {
-    base = std::make_shared<const ConstantSizeField<Dim>>(r.parameters<Dim>(spec.at("constant"), "constant"));
+    base = std::make_shared<const ConstantSizeField<Dim>>(
+        r.parameters<Dim>(spec.at("constant"), "constant"));
   } else {
-    base = std::make_shared<const BackgroundSizeField<Dim>>(background_from_json<Dim>(spec.at("background"), r), mode);
+    base = std::make_shared<const BackgroundSizeField<Dim>>(
+        background_from_json<Dim>(spec.at("background"), r), mode);
   }
   if (!spec.contains("sources")) return base;
   std::vector<Source<Dim>> sources;
@@ -171,7 +178,8 @@ std::shared_ptr<const SizeField<Dim>> size_field_from_json(const json& spec,
     const json& s = list[i];
     const json& type = r.member(s, "type", place);
     const std::size_t n = type == "point" ? 1 : type == "line" ? 2 : type == "triangle" ? 3 : 0;
-    if (n == 0) r.fail(place, "type must be \"point\", \"line\" or \"triangle\", found " + type.dump());
+    if (n == 0)
+      r.fail(place, "type must be \"point\", \"line\" or \"triangle\", found " + type.dump());
     Source<Dim> src;
     const json& pts = r.array(r.member(s, "points", place), place, "points", n);
     for (const json& p : pts) src.points.push_back(r.point<Dim>(p, place));
@@ -223,8 +231,10 @@ std::shared_ptr<const BackgroundMesh<Dim>> background_from_metric_field(
                                                      BackgroundMesh<Dim>::Orientation::normalize);
 }
 
-template std::shared_ptr<const SizeField<2>> size_field_from_json<2>(const json&, const std::string&);
-template std::shared_ptr<const SizeField<3>> size_field_from_json<3>(const json&, const std::string&);
+template std::shared_ptr<const SizeField<2>> size_field_from_json<2>(const json&,
+                                                                     const std::string&);
+template std::shared_ptr<const SizeField<3>> size_field_from_json<3>(const json&,
+                                                                     const std::string&);
 template std::shared_ptr<const SizeField<2>> read_size_field<2>(const std::string&);
 template std::shared_ptr<const SizeField<3>> read_size_field<3>(const std::string&);
 template std::shared_ptr<const BackgroundMesh<2>> background_from_metric_field<2>(

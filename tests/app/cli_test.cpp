@@ -52,7 +52,7 @@ TEST(Cli, HelpAndVersionExitZero) {
   r = run("--version");
   EXPECT_EQ(r.code, 0);
   EXPECT_EQ(r.out.rfind("aftmesh ", 0), 0u) << r.out;
-  for (const char* command : {"quality", "plot"}) {
+  for (const char* command : {"mesh", "quality", "plot"}) {
     r = run(std::string(command) + " --help");
     EXPECT_EQ(r.code, 0) << command;
     EXPECT_NE(r.out.find("Usage: aftmesh " + std::string(command)), std::string::npos) << r.out;
@@ -88,6 +88,25 @@ TEST(Cli, BadInputNamesTheFileAndTheLine) {
   r = run("quality " + temp("absent.mesh"));
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "aftmesh: error: " + temp("absent.mesh") + ": cannot open the file\n");
+}
+
+TEST(Cli, MeshTheSquareThenCheckIt) {
+  const std::string out = temp("square.mesh");
+  Result r = run("mesh " AFTMESH_CASES "/square/domain.json -o " + out + " --size 0.1");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("triangles"), std::string::npos) << r.out;
+  r = run("quality " + out);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("validity: valid"), std::string::npos);
+  // A bad domain: exit 2, one line naming the file and the loop.
+  const std::string bad = temp("open.json");
+  std::ofstream(bad)
+      << R"({"loops": [{"curves": [{"points": [[0, 0], [1, 0], [1, 1]]}]}], "spacing": 0.1})";
+  r = run("mesh " + bad + " -o " + temp("never.mesh"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_EQ(r.err.rfind("aftmesh: error: " + bad + ":loop 0: open loop", 0), 0u) << r.err;
+  EXPECT_FALSE(fs::exists(temp("never.mesh")));
 }
 
 TEST(Cli, QualityOfTheBundledCase) {

@@ -1,3 +1,4 @@
+#include <gtest/gtest.h>
 #include <aftmesh/core/error.hpp>
 #include <aftmesh/core/predicates.hpp>
 #include <aftmesh/core/simplex.hpp>
@@ -5,7 +6,6 @@
 #include <aftmesh/metric/background_mesh.hpp>
 #include <aftmesh/metric/mesh_control.hpp>
 #include <aftmesh/metric/sources.hpp>
-#include <gtest/gtest.h>
 
 #include <random>
 
@@ -155,13 +155,14 @@ TEST(BackgroundMesh, WalkAcrossANotchFallsBackOnTheSearch) {
   Mesh2 l;
   l.coords = m.coords;
   for (Id c = 0; c < m.num_cells(); ++c) {
-    const Vector<2> centre = (m.point(m.cell(c)[0]) + m.point(m.cell(c)[1]) + m.point(m.cell(c)[2])) / 3;
+    const Vector<2> centre =
+        (m.point(m.cell(c)[0]) + m.point(m.cell(c)[1]) + m.point(m.cell(c)[2])) / 3;
     if (centre.x() > 0.5 && centre.y() > 0.5) continue;  // the notch
     l.add_cell({m.cell(c)[0], m.cell(c)[1], m.cell(c)[2]});
   }
   const BackgroundMesh<2> bg(l, linear_nodal(l));
   Id hint = no_id;
-  bg.locate(Vector<2>(0.9, 0.1), &hint);  // start in the lower right arm
+  bg.locate(Vector<2>(0.9, 0.1), &hint);                   // start in the lower right arm
   const auto loc = bg.locate(Vector<2>(0.1, 0.9), &hint);  // the upper left arm
   EXPECT_TRUE(loc.inside);
   EXPECT_NE(where(l, loc.cell, Vector<2>(0.1, 0.9)), predicates::Location::outside);
@@ -190,15 +191,20 @@ TEST(BackgroundMesh, BadInputNamesTheElementOrNode) {
                                     BackgroundMesh<2>::Orientation::normalize));
   Mesh2 flat = m;
   flat.cell2vert[3 * 2 + 2] = flat.cell2vert[3 * 2 + 1];
-  EXPECT_NE(message([&] { BackgroundMesh<2>(flat, linear_nodal(flat), "bg.json"); }).find("element 2: flat element"),
+  EXPECT_NE(message([&] {
+              BackgroundMesh<2>(flat, linear_nodal(flat), "bg.json");
+            }).find("element 2: flat element"),
             std::string::npos);
   auto nodal = linear_nodal(m);
   nodal[4].t(0, 0) = -100;
-  EXPECT_NE(message([&] { BackgroundMesh<2>(m, nodal, "bg.json"); }).find("bg.json:node 4: transformation: the metric is not"),
+  EXPECT_NE(message([&] {
+              BackgroundMesh<2>(m, nodal, "bg.json");
+            }).find("bg.json:node 4: transformation: the metric is not"),
             std::string::npos);
   nodal.pop_back();
-  EXPECT_NE(message([&] { BackgroundMesh<2>(m, nodal, "bg.json"); }).find("8 nodal metrics for 9 nodes"),
-            std::string::npos);
+  EXPECT_NE(
+      message([&] { BackgroundMesh<2>(m, nodal, "bg.json"); }).find("8 nodal metrics for 9 nodes"),
+      std::string::npos);
 }
 
 TEST(BackgroundMesh, FromAMeshWithAMetricField) {
@@ -215,7 +221,8 @@ TEST(BackgroundMesh, FromAMeshWithAMetricField) {
   m.vert_fields.push_back(metric);
   const auto bg = background_from_metric_field(m, "metric", "solution.h5");
   const Vector<2> x(0.3, 0.7);
-  EXPECT_LT((bg->transformation(x, Interpolation::linear_transformation) - linear_t<2>(x)).norm(), 1e-10);
+  EXPECT_LT((bg->transformation(x, Interpolation::linear_transformation) - linear_t<2>(x)).norm(),
+            1e-10);
   EXPECT_THROW(background_from_metric_field(m, "pressure", "solution.h5"), InputError);
 }
 

@@ -1,6 +1,6 @@
-#include <aftmesh/metric/intersection.hpp>
-#include <aftmesh/metric/interpolation.hpp>
 #include <gtest/gtest.h>
+#include <aftmesh/metric/interpolation.hpp>
+#include <aftmesh/metric/intersection.hpp>
 
 #include <Eigen/Eigenvalues>
 #include <cmath>

@@ -1,6 +1,6 @@
+#include <gtest/gtest.h>
 #include <aftmesh/core/error.hpp>
 #include <aftmesh/metric/mesh_control.hpp>
-#include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
@@ -62,7 +62,8 @@ TEST(MeshControl, MetricSpacingConstantAndLogEuclidean) {
   spec["background"]["spacing"] = {0.1, 0.1, 0.2, 0.2};
   EXPECT_NEAR(size_field_from_json<2>(spec, "c")->parameters(Vector<2>(2, 0.5)).spacings[0],
               std::sqrt(0.1 * 0.2), 1e-12);
-  const auto constant = size_field_from_json<2>(json::parse(R"({"constant": {"spacing": 0.05}})"), "c");
+  const auto constant =
+      size_field_from_json<2>(json::parse(R"({"constant": {"spacing": 0.05}})"), "c");
   EXPECT_NEAR(constant->parameters(Vector<2>(7, 7)).spacings[1], 0.05, 1e-15);
 }
 
@@ -75,8 +76,8 @@ TEST(MeshControl, SourcesTakeTheMinimum) {
   const MeshParameters<2> near = field->parameters(Vector<2>(0.2, 0));
   EXPECT_NEAR(near.spacings[0], 0.01, 1e-12);  // finer than the source: kept
   EXPECT_NEAR(near.spacings[1], 0.1, 1e-12);   // limited by the point source
-  EXPECT_NEAR(field->parameters(Vector<2>(0, 1.5)).spacings[1], 0.2, 1e-12);  // x = xc + D
-  EXPECT_NEAR(field->parameters(Vector<2>(5, 0.5)).spacings[1], 0.2, 1e-12);  // on the line
+  EXPECT_NEAR(field->parameters(Vector<2>(0, 1.5)).spacings[1], 0.2, 1e-12);    // x = xc + D
+  EXPECT_NEAR(field->parameters(Vector<2>(5, 0.5)).spacings[1], 0.2, 1e-12);    // on the line
   EXPECT_NEAR(field->parameters(Vector<2>(100, 100)).spacings[1], 1.0, 1e-12);  // far away
 }
 
@@ -86,26 +87,32 @@ TEST(MeshControl, ErrorsNameTheNodeElementOrSource) {
   EXPECT_EQ(error_of(spec), "control.json:background node 2: spacing 2 is -0.02, not positive");
   spec = two_elements;
   spec["background"]["parameters"][1]["directions"] = {{1, 0}, {0.6, 0.8}};
-  EXPECT_EQ(error_of(spec).rfind("control.json:background node 1: directions 1 and 2 are not orthogonal", 0), 0u)
+  EXPECT_EQ(error_of(spec).rfind(
+                "control.json:background node 1: directions 1 and 2 are not orthogonal", 0),
+            0u)
       << error_of(spec);
   spec = two_elements;
   spec["background"]["elements"][1] = {0, 3, 2};
-  EXPECT_EQ(error_of(spec),
-            "control.json:element 1: inverted element (nodes 0, 3, 2): list its nodes counter-clockwise");
+  EXPECT_EQ(
+      error_of(spec),
+      "control.json:element 1: inverted element (nodes 0, 3, 2): list its nodes counter-clockwise");
   spec = two_elements;
   spec["background"]["elements"][0] = {0, 1, 9};
   EXPECT_NE(error_of(spec).find("background element 0: node 9 does not exist"), std::string::npos);
   spec = two_elements;
   spec["background"]["nodes"][3] = {0, "one"};
-  EXPECT_NE(error_of(spec).find("background node 3: a coordinate must be a number"), std::string::npos);
+  EXPECT_NE(error_of(spec).find("background node 3: a coordinate must be a number"),
+            std::string::npos);
   spec = two_elements;
-  spec["sources"] = {{{"type", "point"}, {"points", {{0, 0}}}, {"delta1", 0.1}, {"D", 0}, {"xc", 0}}};
+  spec["sources"] = {
+      {{"type", "point"}, {"points", {{0, 0}}}, {"delta1", 0.1}, {"D", 0}, {"xc", 0}}};
   EXPECT_EQ(error_of(spec), "control.json:source 0: D of point 1 is 0, not positive and finite");
   spec["sources"][0]["type"] = "cloud";
   EXPECT_NE(error_of(spec).find("source 0: type must be"), std::string::npos);
   spec = two_elements;
   spec["constant"] = {{"spacing", 1}};
-  EXPECT_NE(error_of(spec).find("exactly one of \"constant\" or \"background\""), std::string::npos);
+  EXPECT_NE(error_of(spec).find("exactly one of \"constant\" or \"background\""),
+            std::string::npos);
   spec = two_elements;
   spec["dimension"] = 3;
   EXPECT_EQ(error_of(spec), "control.json:dimension: expected 2, found 3");

@@ -1,5 +1,5 @@
-#include <aftmesh/metric/mesh_parameters.hpp>
 #include <gtest/gtest.h>
+#include <aftmesh/metric/mesh_parameters.hpp>
 
 #include <Eigen/QR>
 #include <algorithm>
@@ -83,7 +83,10 @@ TEST(MeshParameters, LengthsMeasuresAndTheNormalizedSpace) {
   EXPECT_NEAR(metric_measure<3>(metric_tensor(q), 1.0),
               1.0 / (q.spacings[0] * q.spacings[1] * q.spacings[2]), 1e-6);
   const Vector<3> c3(1, 2, 3), x3(1.5, -2, 0.25);
-  EXPECT_LT((from_normalized<3>(transformation(q), c3, to_normalized<3>(transformation(q), c3, x3)) - x3).norm(), 1e-9);
+  EXPECT_LT(
+      (from_normalized<3>(transformation(q), c3, to_normalized<3>(transformation(q), c3, x3)) - x3)
+          .norm(),
+      1e-9);
 }
 
 TEST(MeshParameters, ProblemsAreNamed) {

@@ -1,5 +1,5 @@
-#include <aftmesh/metric/sources.hpp>
 #include <gtest/gtest.h>
+#include <aftmesh/metric/sources.hpp>
 
 #include <cmath>
 #include <random>
@@ -49,7 +49,8 @@ TEST(Sources, TriangleSourceInterpolatesOverTheFace) {
   // In the face: distance 0, the interpolated delta1.
   EXPECT_NEAR(s.spacing(Vector<3>(0.5, 0.25, 0)), 0.25 * 0.1 + 0.5 * 0.2 + 0.25 * 0.4, 1e-15);
   // Beside the hypotenuse's midpoint, in the plane: closest point (0.5, 0.5, 0), delta1 0.3.
-  EXPECT_NEAR(s.spacing(Vector<3>(1.5, 1.5, 0)), 0.3 * std::exp(std::log(2.0) * std::sqrt(2.0)), 1e-13);
+  EXPECT_NEAR(s.spacing(Vector<3>(1.5, 1.5, 0)), 0.3 * std::exp(std::log(2.0) * std::sqrt(2.0)),
+              1e-13);
   // Beyond vertex 0.
   EXPECT_NEAR(s.spacing(Vector<3>(-2, -2, -1)), 0.1 * 8, 1e-14);
   EXPECT_NEAR(s.spacing(Vector<3>(0, 1, 0)), 0.4, 1e-15);

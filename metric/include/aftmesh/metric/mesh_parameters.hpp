@@ -83,8 +83,7 @@ Vector<Dim> to_normalized(const Matrix<Dim>& t, const Vector<Dim>& centre, const
   return t * (x - centre);
 }
 template <int Dim>
-Vector<Dim> from_normalized(const Matrix<Dim>& t, const Vector<Dim>& centre,
-                            const Vector<Dim>& y) {
+Vector<Dim> from_normalized(const Matrix<Dim>& t, const Vector<Dim>& centre, const Vector<Dim>& y) {
   return centre + t.inverse() * y;
 }
 

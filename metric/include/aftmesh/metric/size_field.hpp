@@ -28,8 +28,7 @@ class SizeField {
 template <int Dim>
 class ConstantSizeField final : public SizeField<Dim> {
  public:
-  explicit ConstantSizeField(const MeshParameters<Dim>& p)
-      : t_(aftmesh::transformation<Dim>(p)) {}
+  explicit ConstantSizeField(const MeshParameters<Dim>& p) : t_(aftmesh::transformation<Dim>(p)) {}
   Matrix<Dim> transformation(const Vector<Dim>&, Id* = nullptr) const override { return t_; }
 
  private:

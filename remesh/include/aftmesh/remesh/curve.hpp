@@ -1,0 +1,44 @@
+#pragma once
+// Boundary curves of 2D domains (17.3.1) and their discretization (17.3.10).
+//  - A polyline: straight segments between its points; every point is a corner.
+//  - A spline: the composite cubic spline through its points (chord-length parameter, natural
+//    end conditions; periodic when the curve is closed, i.e. its last point is its first).
+// Discretization puts nodes at equal steps of metric arc length, the length integrated along
+// the curve in the local normalized space (|T c'(t)| dt), so spacing and stretching follow the
+// size field; the curve's end points (and a polyline's points) are always nodes.
+#include <aftmesh/metric/size_field.hpp>
+
+#include <vector>
+
+namespace aftmesh {
+
+class Curve2 {
+ public:
+  enum class Kind { polyline, spline };
+  Curve2(Kind kind, std::vector<Vector<2>> points, int marker);
+
+  Kind kind() const { return kind_; }
+  int marker() const { return marker_; }
+  const std::vector<Vector<2>>& points() const { return points_; }
+  // Spans: between consecutive interpolation points. Parameter t in [0, 1] on each span.
+  int spans() const { return int(points_.size()) - 1; }
+  Vector<2> at(int span, double t) const;
+  Vector<2> derivative(int span, double t) const;
+  bool closed() const { return (points_.front() - points_.back()).norm() == 0; }
+
+ private:
+  Kind kind_;
+  std::vector<Vector<2>> points_;
+  int marker_;
+  // Spline: per span, the first derivatives at its two ends (Hermite form), per unit parameter.
+  std::vector<Vector<2>> tangents_;
+};
+
+// The nodes of one curve, first and last included, at equal steps of metric arc length
+// (17.3.10). A polyline is discretized segment by segment, keeping its points.
+std::vector<Vector<2>> discretize(const Curve2& curve, const SizeField<2>& field);
+
+// The metric length of a curve span (for tests and statistics).
+double metric_length(const Curve2& curve, int span, const SizeField<2>& field);
+
+}  // namespace aftmesh

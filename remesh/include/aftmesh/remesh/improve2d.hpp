@@ -1,0 +1,21 @@
+#pragma once
+// Mesh quality enhancement (17.3.12) for triangle meshes: diagonal swapping and spring
+// smoothing. Neither changes the boundary: boundary sides are never swapped and boundary
+// vertices never move; neither can invert a triangle (every change is checked with exact
+// orientation predicates).
+#include <aftmesh/core/mesh.hpp>
+#include <aftmesh/metric/size_field.hpp>
+
+namespace aftmesh {
+
+// For each interior side AB shared by ABC and ADB, replace it by CD when the quadrilateral is
+// convex and the smallest angle of the new pair is larger than that of the old pair, angles
+// measured in the metric (T at the side's midpoint). Passes over all sides until none swaps,
+// at most max_passes. Returns the number of swaps.
+std::size_t swap_diagonals(Mesh2& mesh, const SizeField<2>& field, int max_passes = 8);
+
+// Spring smoothing: each interior vertex moves to the centroid of its neighbours, iterations
+// times; a move that would invert or flatten a triangle is not made. Returns the moves made.
+std::size_t smooth(Mesh2& mesh, int iterations = 4);
+
+}  // namespace aftmesh

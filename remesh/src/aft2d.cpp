@@ -1,0 +1,326 @@
+// The 2D advancing front generator, following the steps of 17.3.11 (numbered as in
+// ../shared/seed/NOTES.md). Departures from the chapter, each on purpose:
+//  - Relevant points: the chapter searches a circle of radius 3|AB| around M; here the radius
+//    is also at least the physical extent of the ideal triangle, which a stretched T can make
+//    larger than 3|AB|.
+//  - Consistency (step 5) also rejects a triangle that holds a front node and a new point that
+//    comes closer than 0.4 (in normalized space) to a front node: with sides only, a new point
+//    could land next to a node and leave a sliver behind.
+//  - A side without a consistent candidate is delayed and retried (the chapter leaves recovery
+//    unspecified); after Aft2Options::max_attempts a wider search runs (every relevant front
+//    node on the left, best angle first; more heights for new points) before giving up.
+#include <aftmesh/core/adt.hpp>
+#include <aftmesh/core/predicates.hpp>
+#include <aftmesh/remesh/aft2d.hpp>
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <sstream>
+#include <unordered_map>
+
+namespace aftmesh {
+namespace {
+
+using Vec = Vector<2>;
+using Box = std::array<double, 2>;
+
+// Eq. 17.3: the distance of the ideal vertex from A and B, in normalized space.
+double ideal_distance(double length) {
+  if (0.55 * length >= 1.0) return 0.55 * length;
+  if (2.0 * length <= 1.0) return 2.0 * length;
+  return 1.0;
+}
+
+class Generator {
+ public:
+  Generator(const Front2& front, const SizeField<2>& field, const Aft2Options& options)
+      : field_(field), options_(options), nodes_(bounds(front).first, bounds(front).second),
+        side_index_(bounds(front).first, bounds(front).second) {
+    for (const Vec& p : front.points) mesh_.add_vertex(p);
+    degree_.assign(front.points.size(), 0);
+    for (std::size_t i = 0; i < front.sides.size(); ++i) {
+      mesh_.add_facet(front.sides[i], front.markers.empty() ? 0 : front.markers[i]);
+      add_side(front.sides[i][0], front.sides[i][1]);
+    }
+  }
+
+  Aft2Result run() {
+    Aft2Result result;
+    while (!heap_.empty()) {
+      const auto [key, s] = heap_.top();
+      heap_.pop();
+      if (!sides_[s].alive || key != sides_[s].key) continue;  // stale entry
+      ++stats_.steps;
+      if (mesh_.num_cells() >= options_.max_triangles) {
+        stall(result, s, "the triangle limit (" + std::to_string(options_.max_triangles) + ") was reached");
+        return result;
+      }
+      if (step(s, 0)) continue;
+      Side& side = sides_[s];
+      if (++side.attempts < options_.max_attempts) {
+        ++stats_.retries;
+        side.key = side.length * (1 + 4 * side.attempts);  // delay: later sides may free it
+        heap_.push({side.key, s});
+        continue;
+      }
+      ++stats_.recoveries;
+      // Recovery: a wider search, every front node on the left a candidate.
+      if (!step(s, 2.0)) stalled_.push_back(s);
+    }
+    if (!stalled_.empty()) {
+      stall(result, stalled_.front(), "no consistent triangle on this side");
+      return result;
+    }
+    result.mesh = std::move(mesh_);
+    result.stats = stats_;
+    return result;
+  }
+
+ private:
+  struct Side {
+    Id a, b;
+    double length, key;
+    int attempts = 0;
+    bool alive = true;
+  };
+
+  static std::pair<Box, Box> bounds(const Front2& f) {
+    Box lo{0, 0}, hi{1, 1};
+    if (f.points.empty()) return {lo, hi};
+    lo = hi = {f.points[0].x(), f.points[0].y()};
+    for (const Vec& p : f.points) {
+      lo = {std::min(lo[0], p.x()), std::min(lo[1], p.y())};
+      hi = {std::max(hi[0], p.x()), std::max(hi[1], p.y())};
+    }
+    return {lo, hi};
+  }
+  static std::uint64_t key_of(Id a, Id b) { return (std::uint64_t(a) << 32) | b; }
+  Vec point(Id v) const { return mesh_.point(v); }
+
+  void add_side(Id a, Id b) {
+    const Id s = static_cast<Id>(sides_.size());
+    const Vec pa = point(a), pb = point(b);
+    sides_.push_back({a, b, (pb - pa).norm(), (pb - pa).norm()});
+    directed_[key_of(a, b)] = s;
+    side_index_.insert(s, {std::min(pa.x(), pb.x()), std::min(pa.y(), pb.y())},
+                       {std::max(pa.x(), pb.x()), std::max(pa.y(), pb.y())});
+    for (Id v : {a, b})
+      if (degree_[v]++ == 0) nodes_.insert(v, {point(v).x(), point(v).y()});
+    heap_.push({sides_[s].key, s});
+  }
+
+  void remove_side(Id s) {
+    Side& side = sides_[s];
+    side.alive = false;
+    directed_.erase(key_of(side.a, side.b));
+    side_index_.erase(s);
+    for (Id v : {side.a, side.b})
+      if (--degree_[v] == 0) nodes_.erase(v);
+  }
+
+  // Step 7: store the triangle and update the front (17.3.4, Figure 17.4): a side used twice
+  // leaves the front, new sides enter it.
+  void accept(Id s, Id c) {
+    const Id a = sides_[s].a, b = sides_[s].b;
+    mesh_.add_cell({a, b, c});
+    remove_side(s);
+    for (const auto& [u, v] : {std::pair{a, c}, std::pair{c, b}}) {
+      const auto twin = directed_.find(key_of(v, u));
+      if (twin != directed_.end()) {
+        remove_side(twin->second);
+      } else {
+        add_side(u, v);
+      }
+    }
+  }
+
+  // Is the new segment u-v free of the front, apart from shared end points?
+  bool segment_clear(Id u, const Vec& pu, Id v, const Vec& pv, Id skip) const {
+    bool clear = true;
+    side_index_.overlapping({std::min(pu.x(), pv.x()), std::min(pu.y(), pv.y())},
+                            {std::max(pu.x(), pv.x()), std::max(pu.y(), pv.y())}, [&](Id t) {
+                              if (!clear || t == skip) return;
+                              const Side& side = sides_[t];
+                              // The new segment closing a front side (its twin) is no conflict.
+                              if ((side.a == u && side.b == v) || (side.a == v && side.b == u)) return;
+                              const Vec pa = point(side.a), pb = point(side.b);
+                              const auto contact = predicates::segment_segment_2d(
+                                  pu.data(), pv.data(), pa.data(), pb.data());
+                              if (contact == predicates::Contact::none) return;
+                              const bool shares = side.a == u || side.a == v || side.b == u ||
+                                                  side.b == v;
+                              // Sharing an end point, a touch is that point; anything more
+                              // (collinear overlap) or any contact otherwise is a conflict.
+                              if (!shares || contact == predicates::Contact::crossing) clear = false;
+                            });
+    return clear;
+  }
+
+  // Step 5: the triangle (a, b, c) is consistent with the front.
+  bool consistent(Id s, const Vec& pc, Id c) const {
+    const Side& side = sides_[s];
+    const Vec pa = point(side.a), pb = point(side.b);
+    if (predicates::orient2d(pa.data(), pb.data(), pc.data()) <= 0) return false;
+    if (!segment_clear(side.a, pa, c, pc, s) || !segment_clear(c, pc, side.b, pb, s)) return false;
+    // No front node inside the triangle or on its sides (other than its own vertices).
+    bool empty = true;
+    nodes_.search({std::min({pa.x(), pb.x(), pc.x()}), std::min({pa.y(), pb.y(), pc.y()})},
+                  {std::max({pa.x(), pb.x(), pc.x()}), std::max({pa.y(), pb.y(), pc.y()})},
+                  [&](Id v, const auto&) {
+                    if (!empty || v == side.a || v == side.b || v == c) return;
+                    const Vec pv = point(v);
+                    if (predicates::point_in_triangle(pv.data(), pa.data(), pb.data(), pc.data()) !=
+                        predicates::Location::outside)
+                      empty = false;
+                  });
+    return empty;
+  }
+
+  // Mean ratio of a triangle given in normalized space (1: equilateral).
+  static double shape(const Vec& a, const Vec& b, const Vec& c) {
+    const double area = 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+    const double sum = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
+    return sum > 0 ? 4 * std::sqrt(3.0) * area / sum : 0;
+  }
+
+  // Does a front side other than s pass within `spacing` (normalized, around m) of point pc?
+  bool near_front(Id s, const Vec& pc, const Vec& m, const Matrix<2>& t, double spacing) const {
+    const Vec c = t * (pc - m);
+    // A physical box that holds the normalized disc: T^-1 stretches by at most 1/lambda_min(T).
+    const double reach = spacing * t.inverse().norm();
+    bool near = false;
+    side_index_.overlapping({pc.x() - reach, pc.y() - reach}, {pc.x() + reach, pc.y() + reach},
+                            [&](Id other) {
+                              if (near || other == s) return;
+                              const Vec u = t * (point(sides_[other].a) - m);
+                              const Vec v = t * (point(sides_[other].b) - m);
+                              const Vec d = v - u;
+                              const double f = std::clamp((c - u).dot(d) / d.squaredNorm(), 0.0, 1.0);
+                              near = (u + f * d - c).norm() < spacing;
+                            });
+    return near;
+  }
+
+  // Steps 1-6 for side s. widen > 0: the recovery search, over `widen` times the radius.
+  bool step(Id s, double widen) {
+    const bool wide = widen > 0;
+    const Side& side = sides_[s];
+    const Vec pa = point(side.a), pb = point(side.b);
+    // Step 2: T at the midpoint; the normalized space centred there.
+    const Vec m = 0.5 * (pa + pb);
+    const Matrix<2> t = field_.transformation(m, &hint_);
+    const Matrix<2> t_inv = t.inverse();
+    const Vec a = t * (pa - m), b = t * (pb - m);
+    const double length = (b - a).norm();
+    // Step 3: the ideal vertex, on the perpendicular through M, on the left, at delta1 from A, B.
+    const double delta1 = ideal_distance(length);
+    const Vec e = (b - a) / length, n(-e.y(), e.x());
+    const double height = std::sqrt(std::max(delta1 * delta1 - 0.25 * length * length, 0.0));
+    const Vec p1 = height * n;
+    // Relevant points: front nodes in a circle around M (see the departures above).
+    const double reach = (t_inv * (p1 + delta1 * n)).norm();
+    double radius = std::max(3 * side.length, 1.5 * reach);
+    if (wide) radius *= widen;
+    struct Candidate {
+      double order;  // circle centre along the height: the smallest first
+      Id node;       // no_id: a new point
+      Vec normalized;
+    };
+    std::vector<Candidate> candidates;
+    std::vector<Vec> nearby;  // relevant nodes in normalized space, for the proximity test
+    nodes_.search({m.x() - radius, m.y() - radius}, {m.x() + radius, m.y() + radius},
+                  [&](Id v, const auto&) {
+                    if (v == side.a || v == side.b) return;
+                    const Vec q = t * (point(v) - m);
+                    nearby.push_back(q);
+                    const double along = q.dot(n);
+                    if (along <= 0) return;  // not on the domain side
+                    // Step 4(a): front nodes inside the circle (P1, delta1); ordered by the
+                    // centre of the circle through A, B and the node, on the line M-P1.
+                    if (!wide && (q - p1).norm() >= delta1) return;
+                    const double centre = (q.squaredNorm() - 0.25 * length * length) / (2 * along);
+                    double order = centre;
+                    if (wide) {
+                      // Recovery: any node on the left, the best-shaped triangle first.
+                      const double la = (q - a).norm(), lb = (q - b).norm();
+                      order = -std::min({la, lb, length}) / std::max({la, lb, length});
+                    }
+                    candidates.push_back({order, v, q});
+                  });
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [](const Candidate& x, const Candidate& y) { return x.order < y.order; });
+    // Step 4(b): new points P1..P5 along the height, after the nodes.
+    const int heights = wide ? 12 : 5;
+    for (int k = 0; k < heights; ++k) {
+      const double f = wide ? 1.5 - 0.125 * k : 1.0 - 0.2 * k;
+      candidates.push_back({0, no_id, f * p1});
+    }
+    for (const Candidate& cand : candidates) {
+      if (cand.node != no_id) {
+        // Not a sliver, unless the recovery search has nothing better.
+        if (!wide && shape(a, b, cand.normalized) < 0.2) continue;
+        if (consistent(s, point(cand.node), cand.node)) {
+          ++stats_.existing_node_chosen;
+          accept(s, cand.node);
+          return true;
+        }
+        continue;
+      }
+      // A new point must keep its distance from the front's nodes and sides.
+      const double spacing = 0.5 * std::min(1.0, (cand.normalized - a).norm());
+      bool crowded = false;
+      for (const Vec& q : nearby) crowded = crowded || (q - cand.normalized).norm() < spacing;
+      if (crowded) continue;
+      // Step 6: back to physical space with T^-1.
+      const Vec pc = m + t_inv * cand.normalized;
+      if (near_front(s, pc, m, t, spacing)) continue;
+      if (consistent(s, pc, no_id)) {
+        const Id c = mesh_.add_vertex(pc);
+        degree_.push_back(0);
+        ++stats_.new_node_chosen;
+        accept(s, c);
+        return true;
+      }
+    }
+    return false;
+  }
+
+  void stall(Aft2Result& result, Id s, const std::string& why) {
+    const Vec pa = point(sides_[s].a), pb = point(sides_[s].b);
+    std::size_t alive = 0;
+    for (const Side& side : sides_) alive += side.alive;
+    std::ostringstream msg;
+    msg.precision(6);
+    msg << "the front stalled at side (" << pa.x() << ", " << pa.y() << ") - (" << pb.x() << ", "
+        << pb.y() << "): " << why << "; " << alive << " front sides left, " << mesh_.num_cells()
+        << " triangles made";
+    result.status = Aft2Result::Status::stalled;
+    result.message = msg.str();
+    result.stats = stats_;
+    result.mesh = std::move(mesh_);
+  }
+
+  const SizeField<2>& field_;
+  const Aft2Options& options_;
+  Mesh2 mesh_;
+  std::vector<Side> sides_;
+  std::unordered_map<std::uint64_t, Id> directed_;
+  std::vector<int> degree_;
+  AlternatingDigitalTree<2> nodes_;  // front nodes (17.4.4)
+  BoxTree<2> side_index_;            // front sides (17.4.4)
+  std::priority_queue<std::pair<double, Id>, std::vector<std::pair<double, Id>>, std::greater<>> heap_;
+  std::vector<Id> stalled_;
+  Aft2Stats stats_;
+  Id hint_ = no_id;
+};
+
+}  // namespace
+
+Aft2Result advance_front_2d(const Front2& front, const SizeField<2>& field,
+                            const Aft2Options& options) {
+  return Generator(front, field, options).run();
+}
+
+}  // namespace aftmesh

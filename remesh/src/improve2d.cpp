@@ -1,0 +1,130 @@
+#include <aftmesh/core/predicates.hpp>
+#include <aftmesh/core/simplex.hpp>
+#include <aftmesh/core/topology.hpp>
+#include <aftmesh/remesh/improve2d.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace aftmesh {
+namespace {
+
+using Vec = Vector<2>;
+
+// The smallest angle (as its cosine's complement: larger is better) of triangle pqr mapped by t.
+double min_angle(const Matrix<2>& t, const Vec& p, const Vec& q, const Vec& r) {
+  const Vec a = t * p, b = t * q, c = t * r;
+  const Vec pts[3] = {a, b, c};
+  double best = INFINITY;
+  for (int i = 0; i < 3; ++i) {
+    const Vec u = pts[(i + 1) % 3] - pts[i], v = pts[(i + 2) % 3] - pts[i];
+    best = std::min(best, std::atan2(std::abs(u.x() * v.y() - u.y() * v.x()), u.dot(v)));
+  }
+  return best;
+}
+
+bool positive(const Mesh2& m, Id a, Id b, Id c) {
+  return predicates::orient2d(m.point_data(a), m.point_data(b), m.point_data(c)) > 0;
+}
+
+std::vector<bool> boundary_vertices(const Mesh2& m) {
+  std::vector<bool> fixed(m.num_verts(), false);
+  for (Id v : m.facet2vert) fixed[v] = true;
+  // Sides in one cell only are boundary too, listed or not.
+  for (const auto& f : boundary_facets(m)) fixed[f[0]] = fixed[f[1]] = true;
+  return fixed;
+}
+
+}  // namespace
+
+std::size_t swap_diagonals(Mesh2& m, const SizeField<2>& field, int max_passes) {
+  std::size_t swaps = 0;
+  Id hint = no_id;
+  for (int pass = 0; pass < max_passes; ++pass) {
+    const std::vector<Id> n = cell_neighbours(m);
+    std::vector<bool> touched(m.num_cells(), false);
+    std::size_t this_pass = 0;
+    for (Id c = 0; c < m.num_cells(); ++c) {
+      if (touched[c]) continue;
+      for (int i = 0; i < 3 && !touched[c]; ++i) {
+        const Id d = n[3 * c + i];
+        if (d == no_id || d < c || touched[d]) continue;
+        // c = (C, A, B) with the shared side AB opposite C (simplex.hpp: edge i = (v_i+1, v_i+2)).
+        const Id vc = m.cell2vert[3 * c + i];
+        const Id va = m.cell2vert[3 * c + (i + 1) % 3], vb = m.cell2vert[3 * c + (i + 2) % 3];
+        Id vd = no_id;
+        for (int k = 0; k < 3; ++k) {
+          const Id w = m.cell2vert[3 * d + k];
+          if (w != va && w != vb) vd = w;
+        }
+        // New pair: (C, A, D) and (C, D, B), both must be positively oriented (convexity).
+        if (!positive(m, vc, va, vd) || !positive(m, vc, vd, vb)) continue;
+        const Vec mid = 0.5 * (m.point(va) + m.point(vb));
+        const Matrix<2> t = field.transformation(mid, &hint);
+        const double before = std::min(min_angle(t, m.point(vc), m.point(va), m.point(vb)),
+                                       min_angle(t, m.point(vd), m.point(vb), m.point(va)));
+        const double after = std::min(min_angle(t, m.point(vc), m.point(va), m.point(vd)),
+                                      min_angle(t, m.point(vc), m.point(vd), m.point(vb)));
+        if (after <= before * (1 + 1e-9)) continue;  // strict improvement: no cycling
+        const int marker_c = m.marker_of_cell(c), marker_d = m.marker_of_cell(d);
+        if (marker_c != marker_d) continue;  // never across a region interface
+        m.cell2vert[3 * c + 0] = vc, m.cell2vert[3 * c + 1] = va, m.cell2vert[3 * c + 2] = vd;
+        m.cell2vert[3 * d + 0] = vc, m.cell2vert[3 * d + 1] = vd, m.cell2vert[3 * d + 2] = vb;
+        touched[c] = touched[d] = true;
+        ++this_pass;
+      }
+    }
+    swaps += this_pass;
+    if (this_pass == 0) break;
+  }
+  return swaps;
+}
+
+std::size_t smooth(Mesh2& m, int iterations) {
+  const std::vector<bool> fixed = boundary_vertices(m);
+  // vert2cell and vert2vert as CSR, built once: smoothing does not change the topology.
+  const Id nv = m.num_verts();
+  std::vector<Id> offsets(nv + 1, 0);
+  for (Id v : m.cell2vert) ++offsets[v + 1];
+  for (Id v = 0; v < nv; ++v) offsets[v + 1] += offsets[v];
+  std::vector<Id> vert2cell(offsets.back());
+  std::vector<Id> fill(offsets.begin(), offsets.end() - 1);
+  for (Id c = 0; c < m.num_cells(); ++c)
+    for (int k = 0; k < 3; ++k) vert2cell[fill[m.cell2vert[3 * c + k]]++] = c;
+  std::size_t moves = 0;
+  for (int it = 0; it < iterations; ++it) {
+    for (Id v = 0; v < nv; ++v) {
+      if (fixed[v] || offsets[v] == offsets[v + 1]) continue;
+      // The centroid of the neighbours (each neighbour counted once per incident cell side:
+      // for a triangle fan every neighbour appears twice, so the weights are equal).
+      Vec sum = Vec::Zero();
+      int count = 0;
+      for (Id j = offsets[v]; j < offsets[v + 1]; ++j) {
+        const Id c = vert2cell[j];
+        for (int k = 0; k < 3; ++k) {
+          const Id w = m.cell2vert[3 * c + k];
+          if (w != v) {
+            sum += m.point(w);
+            ++count;
+          }
+        }
+      }
+      const Vec old = m.point(v);
+      m.point(v) = sum / count;
+      bool ok = true;
+      for (Id j = offsets[v]; j < offsets[v + 1] && ok; ++j) {
+        const Id c = vert2cell[j];
+        ok = positive(m, m.cell2vert[3 * c], m.cell2vert[3 * c + 1], m.cell2vert[3 * c + 2]);
+      }
+      if (!ok) {
+        m.point(v) = old;
+      } else {
+        ++moves;
+      }
+    }
+  }
+  return moves;
+}
+
+}  // namespace aftmesh
