@@ -7,3 +7,9 @@ aftmesh_set_warnings(spatial_search_bench)
 # Boost 1.74's geometry includes a header of its own that it has deprecated (a #pragma message
 # on every build, not a warning): silence it.
 target_compile_definitions(spatial_search_bench PRIVATE BOOST_ALLOW_DEPRECATED_HEADERS)
+
+# Background mesh point location and size-field evaluation (17.3.7, 17.3.9).
+add_executable(background_bench background_bench.cpp)
+target_link_libraries(background_bench PRIVATE aftmesh::metric benchmark::benchmark)
+target_include_directories(background_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+aftmesh_set_warnings(background_bench)

@@ -6,9 +6,9 @@
 //   T linear / T log-Euclidean: location plus interpolation of T (and exp for log-Euclidean)
 //   sources:  coherent queries through background + 16 point and line sources (17.3.9)
 // Build: cmake --build build --target background_bench; run: build/bench/background_bench
+#include <benchmark/benchmark.h>
 #include <aftmesh/metric/background_mesh.hpp>
 #include <aftmesh/metric/size_field.hpp>
-#include <benchmark/benchmark.h>
 
 #include <map>
 #include <memory>
@@ -129,7 +129,8 @@ void BM_Evaluate(benchmark::State& state) {
   const auto points = coherent_points<Dim>(1 << 16, element_size(bg));
   std::size_t i = 0;
   Id hint = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(bg.transformation(points[i++ & 0xffff], Mode, &hint));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(bg.transformation(points[i++ & 0xffff], Mode, &hint));
   state.SetItemsProcessed(state.iterations());
   state.counters["elements"] = double(bg.mesh().num_cells());
 }
@@ -138,7 +139,7 @@ template <int Dim>
 void BM_Sources(benchmark::State& state) {
   // A non-owning pointer to the cached background mesh.
   std::shared_ptr<const BackgroundMesh<Dim>> bg(&background<Dim>(int(state.range(0))),
-                                               [](const BackgroundMesh<Dim>*) {});
+                                                [](const BackgroundMesh<Dim>*) {});
   auto base = std::make_shared<BackgroundSizeField<Dim>>(bg, Interpolation::linear_transformation);
   std::vector<Source<Dim>> sources;
   std::mt19937_64 rng(4);

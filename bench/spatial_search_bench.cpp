@@ -7,8 +7,8 @@
 //   query   small overlap queries around stored objects               (items/s = queries/s)
 //   churn   front steady state: erase one object, insert its successor
 //           near it, one small query around the successor             (items/s = operations/s)
-//   graded-insert, graded-query: insert and query with object sizes graded over three
-//           orders of magnitude (the bucket grid's weak case)
+//   graded-insert, graded-query, graded-churn: the same with object sizes graded over three
+//           orders of magnitude (the bucket grid's weak case), N = 10^5
 //
 // The objects (uniform case): N boxes in the unit cube, centres uniform, each side h*U(0.2, 1)
 // with h = N^(-1/Dim) (one object per h^Dim: the density of a front's sides or faces with N
@@ -42,6 +42,10 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace {
 
@@ -334,7 +338,7 @@ void bm_query(benchmark::State& state, Case c) {
 template <int Dim>
 struct ChurnStep {
   Id id;           // the object erased, and the id its successor takes
-  Box<Dim> next;   // the successor: an object within h of the erased one
+  Box<Dim> next;   // the successor: its centre within s of the erased one's, same size s
   Box<Dim> query;  // the query around the successor
 };
 
@@ -378,15 +382,15 @@ void bm_churn(benchmark::State& state, Case c) {
 }
 
 // ---- Registration: <workload>/<dim>D/N=<n>/<structure>, so that --benchmark_filter can pick
-// any slice (e.g. '^query/3D', 'N=1000000', '/ADT$').
+// any slice (e.g. '^query/3D', 'N=1000000', '/grid/').
 
 // Iterations per case are fixed (each case then runs once, so that no setup is repeated),
 // sized so that the whole run takes about 2-3 minutes on 2 cores.
 std::int64_t insert_iterations(std::size_t n) {
-  return std::max<std::int64_t>(1, std::int64_t(200000 / n));
+  return std::max<std::int64_t>(1, std::int64_t(500000 / n));
 }
-constexpr std::int64_t query_iterations = 100000;
-constexpr std::int64_t churn_iterations = 100000;
+// Queries and churn steps: 10^5, half that at N = 10^6 (where the slowest take 0.1 ms each).
+std::int64_t query_iterations(std::size_t n) { return n >= 1000000 ? 50000 : 100000; }
 
 enum class Workload { insert, query, churn };
 
@@ -404,13 +408,13 @@ void register_case(Workload w, const std::string& prefix, Case c, const std::str
     case Workload::query:
       benchmark::RegisterBenchmark(full.c_str(),
                                    [c](benchmark::State& s) { bm_query<Index, Dim>(s, c); })
-          ->Iterations(query_iterations)
+          ->Iterations(query_iterations(c.n))
           ->Unit(benchmark::kNanosecond);
       break;
     case Workload::churn:
       benchmark::RegisterBenchmark(full.c_str(),
                                    [c](benchmark::State& s) { bm_churn<Index, Dim>(s, c); })
-          ->Iterations(churn_iterations)
+          ->Iterations(query_iterations(c.n))
           ->Unit(benchmark::kNanosecond);
       break;
   }
@@ -434,11 +438,19 @@ void register_dim() {
       register_all<Dim>(w, prefix, Case{n, false});
   register_all<Dim>(Workload::insert, "graded-insert", Case{100000, true});
   register_all<Dim>(Workload::query, "graded-query", Case{100000, true});
+  register_all<Dim>(Workload::churn, "graded-churn", Case{100000, true});
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // Keep freed memory in the process (no mmap for large blocks, no trimming): otherwise glibc
+  // tunes its thresholds as the run goes, and whichever case runs first pays page faults on
+  // every build that later cases do not (a factor of up to 4 on the insert rates).
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+#endif
   register_dim<2>();
   register_dim<3>();
   benchmark::Initialize(&argc, argv);

@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <array>
 #include <cassert>
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -282,21 +283,34 @@ class BoxTree {
 
   BoxTree(const Vec& lo, const Vec& hi) : tree_(join(lo, lo), join(hi, hi)) {}
 
-  void insert(Id object, const Vec& min, const Vec& max) { tree_.insert(object, join(min, max)); }
+  void insert(Id object, const Vec& min, const Vec& max) {
+    for (int k = 0; k < Dim; ++k) {
+      // The largest extent stored so far, rounded up so that the bound below is safe.
+      const double e = std::nextafter(max[k] - min[k], std::numeric_limits<double>::infinity());
+      if (e > max_extent_[k]) max_extent_[k] = e;
+    }
+    tree_.insert(object, join(min, max));
+  }
   bool erase(Id object) { return tree_.erase(object); }
   bool contains(Id object) const { return tree_.contains(object); }
   std::size_t size() const { return tree_.size(); }
 
   // Calls visit(object) for every stored box with min <= tmax and max >= tmin (closed boxes).
+  //
+  // Departure from 17.12, measured in bench/README.md: the chapter's range is open on one side
+  // in every coordinate (min in (-inf, tmax], max in [tmin, +inf)), which leaves the descent
+  // half of each axis to prune. No stored box is wider than the largest extent e_k seen, so an
+  // overlapping box also has min >= tmin - e_k and max <= tmax + e_k: the bounded range visits
+  // about half the nodes (twice the query rate for boxes of similar sizes).
   template <class Visit>
   void overlapping(const Vec& tmin, const Vec& tmax, Visit&& visit) const {
     constexpr double inf = std::numeric_limits<double>::infinity();
     typename AlternatingDigitalTree<2 * Dim>::Point a, b;
     for (int k = 0; k < Dim; ++k) {
-      a[k] = -inf;
+      a[k] = std::nextafter(tmin[k] - max_extent_[k], -inf);
       b[k] = tmax[k];
       a[Dim + k] = tmin[k];
-      b[Dim + k] = inf;
+      b[Dim + k] = std::nextafter(tmax[k] + max_extent_[k], inf);
     }
     tree_.search(a, b, [&](Id object, const auto&) { visit(object); });
   }
@@ -312,6 +326,7 @@ class BoxTree {
   }
 
   AlternatingDigitalTree<2 * Dim> tree_;
+  std::array<double, Dim> max_extent_{};  // only grows: erasing keeps the bound valid
 };
 
 }  // namespace aftmesh
