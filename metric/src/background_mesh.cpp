@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace aftmesh {
@@ -87,6 +88,7 @@ BackgroundMesh<Dim>::BackgroundMesh(SimplexMesh<Dim> mesh, std::vector<NodalMetr
                      "inverted element (nodes " + nodes + "): list its nodes " +
                          (Dim == 2 ? "counter-clockwise" : "with a positive volume"));
   }
+  sort_cells_for_locality();
   cell2cell_ = cell_neighbours(mesh_);
   double size_sum = 0, cell_size_sum = 0;
   for (Id c = 0; c < mesh_.num_cells(); ++c) {
@@ -127,6 +129,40 @@ BackgroundMesh<Dim>::BackgroundMesh(SimplexMesh<Dim> mesh, std::vector<NodalMetr
   if (!boundary_.empty())
     typical_facet_size_ = std::max(size_sum / double(boundary_.size()), 1e-300);
   typical_cell_size_ = std::max(cell_size_sum / double(mesh_.num_cells()), 1e-300);
+}
+
+template <int Dim>
+void BackgroundMesh<Dim>::sort_cells_for_locality() {
+  // Cells in Morton (Z) order of their centroids: neighbours in space become neighbours in
+  // memory, for the walks and for the trees, which pool their nodes in insertion order.
+  const auto [lo, hi] = mesh_bounds(mesh_);
+  const Id n = mesh_.num_cells();
+  std::vector<std::pair<std::uint64_t, Id>> keys(n);
+  constexpr int bits = Dim == 2 ? 31 : 21;
+  for (Id c = 0; c < n; ++c) {
+    std::uint64_t key = 0;
+    std::array<std::uint64_t, Dim> q;
+    for (int k = 0; k < Dim; ++k) {
+      double x = 0;
+      for (Id v : mesh_.cell(c)) x += mesh_.point(v)[k];
+      x /= Dim + 1;
+      const double f = hi[k] > lo[k] ? (x - lo[k]) / (hi[k] - lo[k]) : 0.0;
+      q[k] = static_cast<std::uint64_t>(std::clamp(f, 0.0, 1.0) * double((1ull << bits) - 1));
+    }
+    for (int b = bits - 1; b >= 0; --b)
+      for (int k = 0; k < Dim; ++k) key = (key << 1) | ((q[k] >> b) & 1u);
+    keys[c] = {key, c};
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<Id> cells;
+  cells.reserve(mesh_.cell2vert.size());
+  std::vector<int> markers;
+  for (const auto& [key, c] : keys) {
+    for (Id v : mesh_.cell(c)) cells.push_back(v);
+    if (!mesh_.cell_marker.empty()) markers.push_back(mesh_.cell_marker[c]);
+  }
+  mesh_.cell2vert = std::move(cells);
+  mesh_.cell_marker = std::move(markers);
 }
 
 template <int Dim>

@@ -82,8 +82,11 @@ double boundary_distance(const SimplexMesh<Dim>& m, const Vector<Dim>& x) {
 // located with and without hints, checked against a scan of every cell with exact predicates;
 // and the interpolated T against the linear field it samples.
 template <int Dim>
-void locate_against_brute_force(SimplexMesh<Dim> m, int queries, unsigned seed) {
-  const BackgroundMesh<Dim> bg(m, linear_nodal(m));
+void locate_against_brute_force(const SimplexMesh<Dim>& input, int queries, unsigned seed) {
+  const BackgroundMesh<Dim> bg(input, linear_nodal(input));
+  const SimplexMesh<Dim>& m = bg.mesh();  // cells renumbered for locality
+  ASSERT_EQ(m.num_cells(), input.num_cells());
+  ASSERT_EQ(m.coords, input.coords);
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> inside(0, 1), outside(-0.5, 1.5);
   Id hint = 0;
@@ -165,7 +168,7 @@ TEST(BackgroundMesh, WalkAcrossANotchFallsBackOnTheSearch) {
   bg.locate(Vector<2>(0.9, 0.1), &hint);                   // start in the lower right arm
   const auto loc = bg.locate(Vector<2>(0.1, 0.9), &hint);  // the upper left arm
   EXPECT_TRUE(loc.inside);
-  EXPECT_NE(where(l, loc.cell, Vector<2>(0.1, 0.9)), predicates::Location::outside);
+  EXPECT_NE(where(bg.mesh(), loc.cell, Vector<2>(0.1, 0.9)), predicates::Location::outside);
   // A point in the notch takes the value at its nearest point of the mesh.
   const auto notch = bg.locate(Vector<2>(0.8, 0.6), &hint);
   EXPECT_FALSE(notch.inside);

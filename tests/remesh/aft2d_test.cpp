@@ -1,10 +1,10 @@
+#include <gtest/gtest.h>
 #include <aftmesh/core/error.hpp>
 #include <aftmesh/core/validation.hpp>
 #include <aftmesh/remesh/aft2d.hpp>
 #include <aftmesh/remesh/domain2d.hpp>
 #include <aftmesh/remesh/improve2d.hpp>
 #include <aftmesh/remesh/quality.hpp>
-#include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
@@ -21,7 +21,8 @@ json polygon_loop(const std::vector<Vector<2>>& pts, int marker) {
   return {{"curves", {{{"type", "polyline"}, {"points", points}, {"marker", marker}}}}};
 }
 
-std::vector<Vector<2>> star(std::mt19937_64& rng, Vector<2> centre, double radius, int n, bool ccw) {
+std::vector<Vector<2>> star(std::mt19937_64& rng, Vector<2> centre, double radius, int n,
+                            bool ccw) {
   std::uniform_real_distribution<double> r(0.6, 1.0);
   std::vector<Vector<2>> pts;
   for (int k = 0; k < n; ++k) {
@@ -59,7 +60,8 @@ void expect_valid(const Meshed& m, const std::string& what) {
 
 TEST(Aft2d, UnitSquareIsValidWithExactArea) {
   for (double h : {0.2, 0.05, 0.02}) {
-    const json spec = {{"loops", {polygon_loop({{0, 0}, {1, 0}, {1, 1}, {0, 1}}, 1)}}, {"spacing", h}};
+    const json spec = {{"loops", {polygon_loop({{0, 0}, {1, 0}, {1, 1}, {0, 1}}, 1)}},
+                       {"spacing", h}};
     const Meshed m = mesh_domain(spec);
     expect_valid(m, "h=" + std::to_string(h));
     EXPECT_NEAR(m.boundary.area, 1.0, 1e-15);
@@ -96,20 +98,25 @@ TEST(Aft2d, RandomMultiplyConnectedDomainsAreAllValid) {
     if (kind == 0) {
       spacing = 0.3 + 0.7 * u(rng);
     } else if (kind == 1) {
-      spacing = {{"constant", {{"spacing", 1.5}}},
-                 {"sources", {{{"type", "point"}, {"points", {{0, -4}}}, {"delta1", 0.1}, {"D", 1.0}, {"xc", 0.2}}}}};
+      spacing = {
+          {"constant", {{"spacing", 1.5}}},
+          {"sources",
+           {{{"type", "point"}, {"points", {{0, -4}}}, {"delta1", 0.1}, {"D", 1.0}, {"xc", 0.2}}}}};
     } else {
       // Stretching that rotates across the domain: a background mesh of two triangles over
       // the domain's box, directions turning by 90 degrees, anisotropy 20:1 and 4:1.
       const double r = 20.0;
       auto param = [](double angle, double h1, double h2) {
-        return json{{"directions", {{std::cos(angle), std::sin(angle)}, {-std::sin(angle), std::cos(angle)}}},
+        return json{{"directions",
+                     {{std::cos(angle), std::sin(angle)}, {-std::sin(angle), std::cos(angle)}}},
                     {"spacings", {h1, h2}}};
       };
       spacing = {{"background",
                   {{"nodes", {{-r, -r}, {r, -r}, {r, r}, {-r, r}}},
                    {"elements", {{0, 1, 2}, {0, 2, 3}}},
-                   {"parameters", {param(0, 0.1, 2.0), param(0.7, 0.2, 0.8), param(1.57, 0.1, 2.0), param(0.7, 0.4, 0.4)}}}}};
+                   {"parameters",
+                    {param(0, 0.1, 2.0), param(0.7, 0.2, 0.8), param(1.57, 0.1, 2.0),
+                     param(0.7, 0.4, 0.4)}}}}};
     }
     const json spec = {{"loops", loops}, {"spacing", spacing}};
     const Meshed m = mesh_domain(spec);
@@ -123,8 +130,10 @@ TEST(Aft2d, ConstantAnisotropyGivesStretchedTriangles) {
   // 10:1 at 30 degrees: in the metric the triangles are near-equilateral.
   const double a = M_PI / 6;
   const json spec = {{"loops", {polygon_loop({{0, 0}, {1, 0}, {1, 1}, {0, 1}}, 1)}},
-                     {"spacing", {{"constant", {{"directions", {{std::cos(a), std::sin(a)}, {-std::sin(a), std::cos(a)}}},
-                                                {"spacings", {0.2, 0.02}}}}}}};
+                     {"spacing",
+                      {{"constant",
+                        {{"directions", {{std::cos(a), std::sin(a)}, {-std::sin(a), std::cos(a)}}},
+                         {"spacings", {0.2, 0.02}}}}}}};
   const Meshed m = mesh_domain(spec);
   expect_valid(m, "anisotropic");
   // Measured in the metric (T applied to every point), the mean ratio is high.
@@ -160,13 +169,21 @@ TEST(Domain2d, BadDomainsGetClearErrors) {
     return std::string();
   };
   const json square = polygon_loop({{0, 0}, {1, 0}, {1, 1}, {0, 1}}, 1);
-  json open = {{"loops", {{{"curves", {{{"points", {{0, 0}, {1, 0}, {1, 1}}}}}}}}}, {"spacing", 0.1}};
-  EXPECT_EQ(error(open), "d.json:loop 0: open loop: the last curve ends at (1, 1) but the first starts at (0, 0)");
-  const json bowtie = {{"loops", {polygon_loop({{0, 0}, {1, 1}, {1, 0}, {0, 1}}, 1)}}, {"spacing", 0.1}};
-  EXPECT_NE(error(bowtie).find("loop 0: the loop intersects itself near"), std::string::npos) << error(bowtie);
-  const json crossing = {{"loops", {square, polygon_loop({{0.5, 0.5}, {0.5, 2}, {2, 2}}, 2)}}, {"spacing", 0.1}};
-  EXPECT_NE(error(crossing).find("loops 0 and 1: the loops intersect near"), std::string::npos) << error(crossing);
-  const json outside = {{"loops", {square, polygon_loop({{3, 3}, {3, 3.5}, {3.5, 3.5}}, 2)}}, {"spacing", 0.1}};
+  json open = {{"loops", {{{"curves", {{{"points", {{0, 0}, {1, 0}, {1, 1}}}}}}}}},
+               {"spacing", 0.1}};
+  EXPECT_EQ(
+      error(open),
+      "d.json:loop 0: open loop: the last curve ends at (1, 1) but the first starts at (0, 0)");
+  const json bowtie = {{"loops", {polygon_loop({{0, 0}, {1, 1}, {1, 0}, {0, 1}}, 1)}},
+                       {"spacing", 0.1}};
+  EXPECT_NE(error(bowtie).find("loop 0: the loop intersects itself near"), std::string::npos)
+      << error(bowtie);
+  const json crossing = {{"loops", {square, polygon_loop({{0.5, 0.5}, {0.5, 2}, {2, 2}}, 2)}},
+                         {"spacing", 0.1}};
+  EXPECT_NE(error(crossing).find("loops 0 and 1: the loops intersect near"), std::string::npos)
+      << error(crossing);
+  const json outside = {{"loops", {square, polygon_loop({{3, 3}, {3, 3.5}, {3.5, 3.5}}, 2)}},
+                        {"spacing", 0.1}};
   EXPECT_EQ(error(outside), "d.json:loop 1: a hole outside the outer loop 0");
   json repeat = {{"loops", {polygon_loop({{0, 0}, {0, 0}, {1, 1}}, 1)}}, {"spacing", 0.1}};
   EXPECT_NE(error(repeat).find("degenerate curve"), std::string::npos);
@@ -176,8 +193,9 @@ TEST(Domain2d, BadDomainsGetClearErrors) {
 
 TEST(Domain2d, WrongOrientationIsRepairedWithAWarning) {
   // The outer loop clockwise and the hole counter-clockwise: both reversed.
-  const json spec = {{"loops", {polygon_loop({{0, 0}, {0, 4}, {4, 4}, {4, 0}}, 1),
-                                polygon_loop({{1, 1}, {2, 1}, {2, 2}, {1, 2}}, 2)}},
+  const json spec = {{"loops",
+                      {polygon_loop({{0, 0}, {0, 4}, {4, 4}, {4, 0}}, 1),
+                       polygon_loop({{1, 1}, {2, 1}, {2, 2}, {1, 2}}, 2)}},
                      {"spacing", 0.25}};
   const Domain2 d = domain_from_json(spec, "d.json");
   const Boundary2 b = discretize_boundary(d, *d.spacing);
@@ -191,7 +209,8 @@ TEST(Domain2d, WrongOrientationIsRepairedWithAWarning) {
   EXPECT_TRUE(check_mesh(r.mesh, o).ok());
   // Markers stay with their sides.
   for (Id f = 0; f < r.mesh.num_facets(); ++f) {
-    const Vector<2> mid = 0.5 * (r.mesh.point(r.mesh.facet(f)[0]) + r.mesh.point(r.mesh.facet(f)[1]));
+    const Vector<2> mid =
+        0.5 * (r.mesh.point(r.mesh.facet(f)[0]) + r.mesh.point(r.mesh.facet(f)[1]));
     const bool on_hole = mid.x() > 0.5 && mid.x() < 2.5 && mid.y() > 0.5 && mid.y() < 2.5;
     EXPECT_EQ(r.mesh.facet_marker[f], on_hole ? 2 : 1);
   }
@@ -202,10 +221,12 @@ TEST(Curve2d, EqualMetricSteps) {
   const Curve2 line(Curve2::Kind::polyline, {{0, 0}, {1.04, 0}}, 1);
   const auto nodes = discretize(line, field);
   ASSERT_EQ(nodes.size(), 11u);  // round(10.4) sides
-  for (std::size_t i = 1; i < nodes.size(); ++i) EXPECT_NEAR(nodes[i].x() - nodes[i - 1].x(), 0.104, 1e-9);
+  for (std::size_t i = 1; i < nodes.size(); ++i)
+    EXPECT_NEAR(nodes[i].x() - nodes[i - 1].x(), 0.104, 1e-9);
   // A closed spline through 8 points of the unit circle stays close to it.
   std::vector<Vector<2>> ring;
-  for (int k = 0; k < 8; ++k) ring.push_back({std::cos(2 * M_PI * k / 8), std::sin(2 * M_PI * k / 8)});
+  for (int k = 0; k < 8; ++k)
+    ring.push_back({std::cos(2 * M_PI * k / 8), std::sin(2 * M_PI * k / 8)});
   ring.push_back(ring.front());  // closed: periodic
   const Curve2 circle(Curve2::Kind::spline, ring, 1);
   const auto on = discretize(circle, field);
@@ -213,7 +234,8 @@ TEST(Curve2d, EqualMetricSteps) {
   for (const auto& p : on) EXPECT_NEAR(p.norm(), 1.0, 2e-3);
   // Graded: spacing 0.01 at x = 0 growing linearly to 0.1 at x = 1; the metric length is
   // integral of 1/h = ln(10)/0.09 = 25.6 sides.
-  AnalyticSizeField<2> graded([](const Vector<2>& x) { return MeshParameters<2>::isotropic(0.01 + 0.09 * x.x()); });
+  AnalyticSizeField<2> graded(
+      [](const Vector<2>& x) { return MeshParameters<2>::isotropic(0.01 + 0.09 * x.x()); });
   const auto g = discretize(Curve2(Curve2::Kind::polyline, {{0, 0}, {1, 0}}, 1), graded);
   EXPECT_EQ(g.size() - 1, 26u);
   for (std::size_t i = 1; i < g.size(); ++i) {

@@ -49,10 +49,12 @@ class BackgroundMesh {
   // T at x, interpolated in the cell that holds x (17.3.9).
   Matrix<Dim> transformation(const Vector<Dim>& x, Interpolation mode, Id* hint = nullptr) const;
 
+  // The cells, renumbered in a space-filling-curve order for locality (vertices keep theirs).
   const SimplexMesh<Dim>& mesh() const { return mesh_; }
   const std::vector<NodalMetric<Dim>>& nodal() const { return nodal_; }
 
  private:
+  void sort_cells_for_locality();
   Location finish(const Vector<Dim>& x, Id cell, int steps) const;
   // Walks from `start` towards x; the cell that holds x, or no_id if the walk leaves the mesh.
   Id walk(const Vector<Dim>& x, Id start, int& steps) const;
