@@ -36,7 +36,9 @@ double ideal_distance(double length) {
 class Generator {
  public:
   Generator(const Front2& front, const SizeField<2>& field, const Aft2Options& options)
-      : field_(field), options_(options), nodes_(bounds(front).first, bounds(front).second),
+      : field_(field),
+        options_(options),
+        nodes_(bounds(front).first, bounds(front).second),
         side_index_(bounds(front).first, bounds(front).second) {
     for (const Vec& p : front.points) mesh_.add_vertex(p);
     degree_.assign(front.points.size(), 0);
@@ -54,7 +56,8 @@ class Generator {
       if (!sides_[s].alive || key != sides_[s].key) continue;  // stale entry
       ++stats_.steps;
       if (mesh_.num_cells() >= options_.max_triangles) {
-        stall(result, s, "the triangle limit (" + std::to_string(options_.max_triangles) + ") was reached");
+        stall(result, s,
+              "the triangle limit (" + std::to_string(options_.max_triangles) + ") was reached");
         return result;
       }
       if (step(s, 0)) continue;
@@ -144,16 +147,18 @@ class Generator {
                               if (!clear || t == skip) return;
                               const Side& side = sides_[t];
                               // The new segment closing a front side (its twin) is no conflict.
-                              if ((side.a == u && side.b == v) || (side.a == v && side.b == u)) return;
+                              if ((side.a == u && side.b == v) || (side.a == v && side.b == u))
+                                return;
                               const Vec pa = point(side.a), pb = point(side.b);
                               const auto contact = predicates::segment_segment_2d(
                                   pu.data(), pv.data(), pa.data(), pb.data());
                               if (contact == predicates::Contact::none) return;
-                              const bool shares = side.a == u || side.a == v || side.b == u ||
-                                                  side.b == v;
+                              const bool shares =
+                                  side.a == u || side.a == v || side.b == u || side.b == v;
                               // Sharing an end point, a touch is that point; anything more
                               // (collinear overlap) or any contact otherwise is a conflict.
-                              if (!shares || contact == predicates::Contact::crossing) clear = false;
+                              if (!shares || contact == predicates::Contact::crossing)
+                                clear = false;
                             });
     return clear;
   }
@@ -191,15 +196,15 @@ class Generator {
     // A physical box that holds the normalized disc: T^-1 stretches by at most 1/lambda_min(T).
     const double reach = spacing * t.inverse().norm();
     bool near = false;
-    side_index_.overlapping({pc.x() - reach, pc.y() - reach}, {pc.x() + reach, pc.y() + reach},
-                            [&](Id other) {
-                              if (near || other == s) return;
-                              const Vec u = t * (point(sides_[other].a) - m);
-                              const Vec v = t * (point(sides_[other].b) - m);
-                              const Vec d = v - u;
-                              const double f = std::clamp((c - u).dot(d) / d.squaredNorm(), 0.0, 1.0);
-                              near = (u + f * d - c).norm() < spacing;
-                            });
+    side_index_.overlapping(
+        {pc.x() - reach, pc.y() - reach}, {pc.x() + reach, pc.y() + reach}, [&](Id other) {
+          if (near || other == s) return;
+          const Vec u = t * (point(sides_[other].a) - m);
+          const Vec v = t * (point(sides_[other].b) - m);
+          const Vec d = v - u;
+          const double f = std::clamp((c - u).dot(d) / d.squaredNorm(), 0.0, 1.0);
+          near = (u + f * d - c).norm() < spacing;
+        });
     return near;
   }
 
@@ -310,7 +315,8 @@ class Generator {
   std::vector<int> degree_;
   AlternatingDigitalTree<2> nodes_;  // front nodes (17.4.4)
   BoxTree<2> side_index_;            // front sides (17.4.4)
-  std::priority_queue<std::pair<double, Id>, std::vector<std::pair<double, Id>>, std::greater<>> heap_;
+  std::priority_queue<std::pair<double, Id>, std::vector<std::pair<double, Id>>, std::greater<>>
+      heap_;
   std::vector<Id> stalled_;
   Aft2Stats stats_;
   Id hint_ = no_id;

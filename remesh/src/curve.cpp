@@ -63,8 +63,8 @@ Vector<2> Curve2::at(int s, double t) const {
   const Vector<2>& p1 = points_[s + 1];
   if (kind_ == Kind::polyline) return (1 - t) * p0 + t * p1;
   const double t2 = t * t, t3 = t2 * t;
-  return (2 * t3 - 3 * t2 + 1) * p0 + (t3 - 2 * t2 + t) * tangents_[2 * s] + (-2 * t3 + 3 * t2) * p1 +
-         (t3 - t2) * tangents_[2 * s + 1];
+  return (2 * t3 - 3 * t2 + 1) * p0 + (t3 - 2 * t2 + t) * tangents_[2 * s] +
+         (-2 * t3 + 3 * t2) * p1 + (t3 - t2) * tangents_[2 * s + 1];
 }
 
 Vector<2> Curve2::derivative(int s, double t) const {
@@ -132,11 +132,13 @@ std::vector<Vector<2>> discretize(const Curve2& curve, const SizeField<2>& field
     double before = 0;  // length of the spans before s
     for (int k = 1; k < sides; ++k) {
       const double target = length * k / sides;
-      while (before + tables[s].length.back() < target && s < last_span) before += tables[s++].length.back();
+      while (before + tables[s].length.back() < target && s < last_span)
+        before += tables[s++].length.back();
       const LengthTable& tab = tables[s];
       const double local = target - before;
       const auto it = std::lower_bound(tab.length.begin(), tab.length.end(), local);
-      const std::size_t j = std::clamp<std::size_t>(it - tab.length.begin(), 1, tab.length.size() - 1);
+      const std::size_t j =
+          std::clamp<std::size_t>(it - tab.length.begin(), 1, tab.length.size() - 1);
       const double l0 = tab.length[j - 1], l1 = tab.length[j];
       const double f = l1 > l0 ? (local - l0) / (l1 - l0) : 0.0;
       nodes.push_back(curve.at(s, tab.t[j - 1] + f * (tab.t[j] - tab.t[j - 1])));

@@ -61,7 +61,8 @@ Domain2 domain_from_json(const json& spec, const std::string& file) {
   const json& loops = spec.at("loops");
   for (std::size_t l = 0; l < loops.size(); ++l) {
     const std::string lplace = "loop " + std::to_string(l);
-    const json& curves = loops[l].is_object() && loops[l].contains("curves") ? loops[l].at("curves") : json();
+    const json& curves =
+        loops[l].is_object() && loops[l].contains("curves") ? loops[l].at("curves") : json();
     if (!curves.is_array() || curves.empty()) fail(lplace, "a loop needs a \"curves\" array");
     std::vector<Curve2> loop;
     for (std::size_t c = 0; c < curves.size(); ++c) {
@@ -85,8 +86,8 @@ Domain2 domain_from_json(const json& spec, const std::string& file) {
       }
       const json& marker = cj.contains("marker") ? cj.at("marker") : json(0);
       if (!marker.is_number_integer()) fail(place, "marker must be an integer");
-      loop.emplace_back(type == "spline" ? Curve2::Kind::spline : Curve2::Kind::polyline, std::move(pts),
-                        marker.get<int>());
+      loop.emplace_back(type == "spline" ? Curve2::Kind::spline : Curve2::Kind::polyline,
+                        std::move(pts), marker.get<int>());
     }
     // The curves must join end to start and the loop close.
     for (std::size_t c = 0; c < loop.size(); ++c) {
@@ -102,7 +103,8 @@ Domain2 domain_from_json(const json& spec, const std::string& file) {
     }
     d.loops.push_back(std::move(loop));
   }
-  if (!spec.contains("spacing")) fail("spacing", "missing \"spacing\" (a mesh control, docs/mesh_control.md)");
+  if (!spec.contains("spacing"))
+    fail("spacing", "missing \"spacing\" (a mesh control, docs/mesh_control.md)");
   const json& sp = spec.at("spacing");
   d.spacing = sp.is_number() ? size_field_from_json<2>(json{{"constant", {{"spacing", sp}}}}, file)
                              : size_field_from_json<2>(sp, file);
@@ -166,7 +168,8 @@ Boundary2 discretize_boundary(const Domain2& domain, const SizeField<2>& field) 
           const auto [ol, oi] = side_of[other];
           const Vector<2>& c = rings[ol][oi];
           const Vector<2>& d = rings[ol][(oi + 1) % rings[ol].size()];
-          const auto contact = predicates::segment_segment_2d(a.data(), b.data(), c.data(), d.data());
+          const auto contact =
+              predicates::segment_segment_2d(a.data(), b.data(), c.data(), d.data());
           if (contact == predicates::Contact::none) return;
           const std::size_t m = rings[l].size();
           const bool neighbours = ol == l && (oi == (i + 1) % m || (oi + 1) % m == i);
@@ -188,12 +191,13 @@ Boundary2 discretize_boundary(const Domain2& domain, const SizeField<2>& field) 
   for (std::size_t l = 0; l < n; ++l) {
     if (l == outer) continue;
     if (!inside(rings[l][0], rings[outer]))
-      throw InputError(file, "loop " + std::to_string(l), "a hole outside the outer loop " +
-                                                            std::to_string(outer));
+      throw InputError(file, "loop " + std::to_string(l),
+                       "a hole outside the outer loop " + std::to_string(outer));
     for (std::size_t k = 0; k < n; ++k)
       if (k != l && k != outer && inside(rings[l][0], rings[k]))
-        throw InputError(file, "loop " + std::to_string(l),
-                         "a loop inside hole " + std::to_string(k) + " (islands are not supported)");
+        throw InputError(
+            file, "loop " + std::to_string(l),
+            "a loop inside hole " + std::to_string(k) + " (islands are not supported)");
   }
   for (std::size_t l = 0; l < n; ++l) {
     const bool want_ccw = l == outer;
@@ -204,8 +208,9 @@ Boundary2 discretize_boundary(const Domain2& domain, const SizeField<2>& field) 
       std::reverse(mk.begin(), mk.end());
       std::rotate(mk.begin(), mk.begin() + 1, mk.end());
       area[l] = -area[l];
-      out.warnings.push_back("loop " + std::to_string(l) + " ran " + (want_ccw ? "clockwise" : "counter-clockwise") +
-                             "; reversed it (the outer loop runs counter-clockwise, holes clockwise)");
+      out.warnings.push_back(
+          "loop " + std::to_string(l) + " ran " + (want_ccw ? "clockwise" : "counter-clockwise") +
+          "; reversed it (the outer loop runs counter-clockwise, holes clockwise)");
     }
     out.area += area[l];
   }

@@ -15,9 +15,9 @@
 namespace aftmesh {
 
 struct Front2 {
-  std::vector<Vector<2>> points;       // the front's nodes
+  std::vector<Vector<2>> points;         // the front's nodes
   std::vector<std::array<Id, 2>> sides;  // region to mesh on the left of a -> b
-  std::vector<int> markers;            // one per side, carried to the boundary facets
+  std::vector<int> markers;              // one per side, carried to the boundary facets
 };
 
 struct Aft2Options {
