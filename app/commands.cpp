@@ -82,8 +82,10 @@ void add_mesh_command(CLI::App& app, Run& run) {
       {
         // 17.3.12: diagonal swapping, then spring smoothing, then swapping once more.
         Progress progress("improving");
-        swap_diagonals(result.mesh, *field);
-        smooth(result.mesh, 4);
+        for (int round = 0; round < 3; ++round) {
+          swap_diagonals(result.mesh, *field);
+          smooth(result.mesh, 3);
+        }
         swap_diagonals(result.mesh, *field);
       }
       CheckOptions check_options;

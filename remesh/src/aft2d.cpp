@@ -257,9 +257,12 @@ class Generator {
     std::stable_sort(candidates.begin(), candidates.end(),
                      [](const Candidate& x, const Candidate& y) { return x.order < y.order; });
     // Step 4(b): new points P1..P5 along the height, after the nodes.
-    const int heights = wide ? 12 : 5;
+    // Departure: P4 and P5 (heights 0.4 and 0.2) are left out. A new point that low makes a
+    // flat triangle whose new sides are shorter than AB, and on graded fronts that fed a
+    // cascade of ever smaller triangles; the recovery search goes no lower than 0.5.
+    const int heights = wide ? 9 : 3;
     for (int k = 0; k < heights; ++k) {
-      const double f = wide ? 1.5 - 0.125 * k : 1.0 - 0.2 * k;
+      const double f = wide ? 1.5 - 0.125 * k : 1.0 - 0.2 * k;  // wide: 1.5 .. 0.5
       candidates.push_back({0, no_id, f * p1});
     }
     for (const Candidate& cand : candidates) {

@@ -78,15 +78,13 @@ TEST(Aft2d, UnitSquareIsValidWithExactArea) {
 }
 
 // Random multiply connected polygonal domains: star-shaped outer loops with 0-3 disjoint
-// star-shaped holes, under constant and anisotropic (rotating, up to 20:1) fields. Every run
-// must finish with a valid mesh of the domain's area. (Graded fields from point sources still
-// stall on some of these domains: issue #4 stays open for them; cases/square-hole covers a
-// graded field that meshes.)
+// star-shaped holes, under constant, graded (point source) and anisotropic (rotating, up to
+// 20:1) fields. Every run must finish with a valid mesh of the domain's area.
 TEST(Aft2d, RandomMultiplyConnectedDomainsAreAllValid) {
   std::mt19937_64 rng(2026);
   std::uniform_real_distribution<double> u(0, 1);
   int runs = 0;
-  for (int t = 0; t < 60; ++t) {
+  for (int t = 0; t < 120; ++t) {
     json loops = json::array();
     loops.push_back(polygon_loop(star(rng, {0, 0}, 10, 5 + int(rng() % 20), true), 1));
     const int holes = int(rng() % 4);
@@ -94,7 +92,7 @@ TEST(Aft2d, RandomMultiplyConnectedDomainsAreAllValid) {
     for (int h = 0; h < holes; ++h)
       loops.push_back(polygon_loop(star(rng, places[h], 1.5, 3 + int(rng() % 8), false), 2 + h));
     json spacing;
-    const int kind = t % 2 == 0 ? 0 : 2;
+    const int kind = t % 3;
     if (kind == 0) {
       spacing = 0.3 + 0.7 * u(rng);
     } else if (kind == 1) {
@@ -123,7 +121,7 @@ TEST(Aft2d, RandomMultiplyConnectedDomainsAreAllValid) {
     expect_valid(m, "domain " + std::to_string(t) + " (field kind " + std::to_string(kind) + ")");
     ++runs;
   }
-  EXPECT_EQ(runs, 60);
+  EXPECT_EQ(runs, 120);
 }
 
 TEST(Aft2d, ConstantAnisotropyGivesStretchedTriangles) {
