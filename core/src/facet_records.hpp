@@ -28,10 +28,17 @@ struct FacetRecord {
   bool odd;                 // orientation of the cell's facet relative to the sorted order
   Id cell;
   int local;  // which facet of the cell (simplex.hpp)
+  // Element by element: std::array's operators go through memcmp, which dominated profiles.
   bool operator<(const FacetRecord& o) const {
-    if (key != o.key) return key < o.key;
+    for (int k = 0; k < Dim; ++k)
+      if (key[k] != o.key[k]) return key[k] < o.key[k];
     if (odd != o.odd) return odd < o.odd;
     return cell < o.cell;
+  }
+  bool same_key(const FacetRecord& o) const {
+    for (int k = 0; k < Dim; ++k)
+      if (key[k] != o.key[k]) return false;
+    return true;
   }
 };
 

@@ -11,7 +11,7 @@ std::vector<std::array<Id, Dim>> boundary_facets(const SimplexMesh<Dim>& mesh) {
   std::vector<std::array<Id, Dim>> boundary;
   for (std::size_t i = 0; i < facets.size();) {
     std::size_t j = i + 1;
-    while (j < facets.size() && facets[j].key == facets[i].key) ++j;
+    while (j < facets.size() && facets[j].same_key(facets[i])) ++j;
     if (j - i == 1) {
       const auto cv = mesh.cell(facets[i].cell);
       std::array<Id, Dim> f;
@@ -29,7 +29,7 @@ std::vector<Id> cell_neighbours(const SimplexMesh<Dim>& mesh) {
   std::vector<Id> cell2cell(std::size_t(mesh.num_cells()) * (Dim + 1), no_id);
   for (std::size_t i = 0; i < facets.size();) {
     std::size_t j = i + 1;
-    while (j < facets.size() && facets[j].key == facets[i].key) ++j;
+    while (j < facets.size() && facets[j].same_key(facets[i])) ++j;
     if (j - i == 2) {
       const auto& a = facets[i];
       const auto& b = facets[i + 1];

@@ -169,7 +169,7 @@ MeshCheck check_mesh(const SimplexMesh<Dim>& mesh, const CheckOptions& options) 
   Problem unlisted("boundary facets missing from the facet list", ex);
   for (std::size_t i = 0; i < facets.size();) {
     std::size_t j = i + 1;
-    while (j < facets.size() && facets[j].key == facets[i].key) ++j;
+    while (j < facets.size() && facets[j].same_key(facets[i])) ++j;
     const std::span<const Id> key(facets[i].key.data(), Dim);
     if (j - i > 2) overshared.add(id_list("facet", key));
     if (j - i == 2 && facets[i].odd == facets[i + 1].odd) misoriented.add(id_list("facet", key));
@@ -218,7 +218,7 @@ MeshCheck check_mesh(const SimplexMesh<Dim>& mesh, const CheckOptions& options) 
   }
   for (std::size_t i = 0; i < facets.size();) {
     std::size_t j = i + 1;
-    while (j < facets.size() && facets[j].key == facets[i].key) ++j;
+    while (j < facets.size() && facets[j].same_key(facets[i])) ++j;
     if (j - i == 1 && !listed[i])
       unlisted.add(id_list("facet", std::span<const Id>(facets[i].key.data(), Dim)));
     i = j;

@@ -12,16 +12,18 @@ namespace {
 
 using Vec = Vector<2>;
 
-// The smallest angle (as its cosine's complement: larger is better) of triangle pqr mapped by t.
+// A monotone stand-in for the smallest angle of triangle pqr mapped by t: minus the largest
+// cosine of its angles (cosine decreases on [0, pi]), so larger is better and no atan2 is spent.
 double min_angle(const Matrix<2>& t, const Vec& p, const Vec& q, const Vec& r) {
   const Vec a = t * p, b = t * q, c = t * r;
   const Vec pts[3] = {a, b, c};
-  double best = INFINITY;
+  double worst = -1;
   for (int i = 0; i < 3; ++i) {
     const Vec u = pts[(i + 1) % 3] - pts[i], v = pts[(i + 2) % 3] - pts[i];
-    best = std::min(best, std::atan2(std::abs(u.x() * v.y() - u.y() * v.x()), u.dot(v)));
+    const double norms = std::sqrt(u.squaredNorm() * v.squaredNorm());
+    worst = std::max(worst, norms > 0 ? u.dot(v) / norms : 1.0);
   }
-  return best;
+  return -worst;
 }
 
 bool positive(const Mesh2& m, Id a, Id b, Id c) {
@@ -66,7 +68,7 @@ std::size_t swap_diagonals(Mesh2& m, const SizeField<2>& field, int max_passes) 
                                        min_angle(t, m.point(vd), m.point(vb), m.point(va)));
         const double after = std::min(min_angle(t, m.point(vc), m.point(va), m.point(vd)),
                                       min_angle(t, m.point(vc), m.point(vd), m.point(vb)));
-        if (after <= before * (1 + 1e-9)) continue;  // strict improvement: no cycling
+        if (after <= before + 1e-12) continue;  // strict improvement: no cycling
         const int marker_c = m.marker_of_cell(c), marker_d = m.marker_of_cell(d);
         if (marker_c != marker_d) continue;  // never across a region interface
         m.cell2vert[3 * c + 0] = vc, m.cell2vert[3 * c + 1] = va, m.cell2vert[3 * c + 2] = vd;
