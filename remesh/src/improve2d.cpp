@@ -43,15 +43,24 @@ std::vector<bool> boundary_vertices(const Mesh2& m) {
 std::size_t swap_diagonals(Mesh2& m, const SizeField<2>& field, int max_passes) {
   std::size_t swaps = 0;
   Id hint = no_id;
+  // Neighbours built once and kept up to date across swaps.
+  std::vector<Id> n = cell_neighbours(m);
+  auto across = [&](Id cell, Id opposite) -> Id& {  // the neighbour opposite a vertex
+    for (int k = 0; k < 2; ++k)
+      if (m.cell2vert[3 * cell + k] == opposite) return n[3 * cell + k];
+    return n[3 * cell + 2];
+  };
+  auto repoint = [&](Id cell, Id from, Id to) {
+    if (cell == no_id) return;
+    for (int k = 0; k < 3; ++k)
+      if (n[3 * cell + k] == from) n[3 * cell + k] = to;
+  };
   for (int pass = 0; pass < max_passes; ++pass) {
-    const std::vector<Id> n = cell_neighbours(m);
-    std::vector<bool> touched(m.num_cells(), false);
     std::size_t this_pass = 0;
     for (Id c = 0; c < m.num_cells(); ++c) {
-      if (touched[c]) continue;
-      for (int i = 0; i < 3 && !touched[c]; ++i) {
+      for (int i = 0; i < 3; ++i) {
         const Id d = n[3 * c + i];
-        if (d == no_id || d < c || touched[d]) continue;
+        if (d == no_id) continue;
         // c = (C, A, B) with the shared side AB opposite C (simplex.hpp: edge i = (v_i+1, v_i+2)).
         const Id vc = m.cell2vert[3 * c + i];
         const Id va = m.cell2vert[3 * c + (i + 1) % 3], vb = m.cell2vert[3 * c + (i + 2) % 3];
@@ -62,6 +71,7 @@ std::size_t swap_diagonals(Mesh2& m, const SizeField<2>& field, int max_passes) 
         }
         // New pair: (C, A, D) and (C, D, B), both must be positively oriented (convexity).
         if (!positive(m, vc, va, vd) || !positive(m, vc, vd, vb)) continue;
+        if (m.marker_of_cell(c) != m.marker_of_cell(d)) continue;  // not across regions
         const Vec mid = 0.5 * (m.point(va) + m.point(vb));
         const Matrix<2> t = field.transformation(mid, &hint);
         const double before = std::min(min_angle(t, m.point(vc), m.point(va), m.point(vb)),
@@ -69,12 +79,19 @@ std::size_t swap_diagonals(Mesh2& m, const SizeField<2>& field, int max_passes) 
         const double after = std::min(min_angle(t, m.point(vc), m.point(va), m.point(vd)),
                                       min_angle(t, m.point(vc), m.point(vd), m.point(vb)));
         if (after <= before + 1e-12) continue;  // strict improvement: no cycling
-        const int marker_c = m.marker_of_cell(c), marker_d = m.marker_of_cell(d);
-        if (marker_c != marker_d) continue;  // never across a region interface
+        // Outer neighbours: of c across BC and CA, of d across AD and DB.
+        const Id n_bc = across(c, va), n_ca = across(c, vb);
+        const Id n_db = across(d, va), n_ad = across(d, vb);
         m.cell2vert[3 * c + 0] = vc, m.cell2vert[3 * c + 1] = va, m.cell2vert[3 * c + 2] = vd;
         m.cell2vert[3 * d + 0] = vc, m.cell2vert[3 * d + 1] = vd, m.cell2vert[3 * d + 2] = vb;
-        touched[c] = touched[d] = true;
+        // c = (C, A, D): opposite C is AD, opposite A is DC (d), opposite D is CA.
+        n[3 * c + 0] = n_ad, n[3 * c + 1] = d, n[3 * c + 2] = n_ca;
+        // d = (C, D, B): opposite C is DB, opposite D is BC, opposite B is CD (c).
+        n[3 * d + 0] = n_db, n[3 * d + 1] = n_bc, n[3 * d + 2] = c;
+        repoint(n_ad, d, c);
+        repoint(n_bc, c, d);
         ++this_pass;
+        break;  // c changed: its sides are looked at again in the next pass
       }
     }
     swaps += this_pass;
