@@ -53,13 +53,9 @@ OrientationFix orient_cells_and_facets(SimplexMesh<Dim>& mesh) {
   OrientationFix fix;
   for (Id c = 0; c < mesh.num_cells(); ++c) {
     Id* v = mesh.cell2vert.data() + std::size_t(c) * (Dim + 1);
-    double o;
-    if constexpr (Dim == 2) {
-      o = predicates::orient2d(mesh.point_data(v[0]), mesh.point_data(v[1]), mesh.point_data(v[2]));
-    } else {
-      o = predicates::orient3d(mesh.point_data(v[0]), mesh.point_data(v[1]), mesh.point_data(v[2]),
-                               mesh.point_data(v[3]));
-    }
+    std::array<const double*, Dim + 1> p;
+    for (int k = 0; k <= Dim; ++k) p[k] = mesh.point_data(v[k]);
+    const double o = predicates::orient<Dim>(p);
     if (o < 0) {
       std::swap(v[Dim - 1], v[Dim]);
       ++fix.cells_flipped;

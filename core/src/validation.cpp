@@ -52,15 +52,6 @@ class Problem {
   std::string examples_text_;
 };
 
-template <int Dim>
-double orient(const std::array<const double*, Dim + 1>& p) {
-  if constexpr (Dim == 2) {
-    return predicates::orient2d(p[0], p[1], p[2]);
-  } else {
-    return predicates::orient3d(p[0], p[1], p[2], p[3]);
-  }
-}
-
 std::string id_list(const char* what, std::span<const Id> ids) {
   std::string s = what;
   s.append(" (");
@@ -151,7 +142,7 @@ MeshCheck check_mesh(const SimplexMesh<Dim>& mesh, const CheckOptions& options) 
       p[k] = mesh.point_data(cv[k]);
       used[cv[k]] = true;
     }
-    const double o = orient<Dim>(p);
+    const double o = predicates::orient<Dim>(p);
     if (o < 0) inverted.add("cell " + std::to_string(c));
     if (o == 0) flat.add("cell " + std::to_string(c));
     cell_measure.add(signed_measure<Dim>(p));

@@ -32,15 +32,6 @@ std::pair<Box<Dim>, Box<Dim>> mesh_bounds(const SimplexMesh<Dim>& m) {
   return {lo, hi};
 }
 
-template <int Dim>
-double orient(const std::array<const double*, Dim + 1>& p) {
-  if constexpr (Dim == 2) {
-    return predicates::orient2d(p[0], p[1], p[2]);
-  } else {
-    return predicates::orient3d(p[0], p[1], p[2], p[3]);
-  }
-}
-
 }  // namespace
 
 template <int Dim>
@@ -73,7 +64,7 @@ BackgroundMesh<Dim>::BackgroundMesh(SimplexMesh<Dim> mesh, std::vector<NodalMetr
   for (Id c = 0; c < mesh_.num_cells(); ++c) {
     std::array<const double*, Dim + 1> p;
     for (int k = 0; k <= Dim; ++k) p[k] = mesh_.point_data(mesh_.cell(c)[k]);
-    const double o = orient<Dim>(p);
+    const double o = predicates::orient<Dim>(p);
     if (o > 0) continue;
     std::string nodes;
     for (Id v : mesh_.cell(c)) {
@@ -200,7 +191,7 @@ Id BackgroundMesh<Dim>::walk(const Vector<Dim>& x, Id c, int& steps) const {
       for (int k = 0; k < Dim; ++k)
         p[k] = mesh_.point_data(mesh_.cell(c)[SimplexNumbering<Dim>::facet[i][k]]);
       p[Dim] = x.data();
-      if (orient<Dim>(p) < 0) exit = i;
+      if (predicates::orient<Dim>(p) < 0) exit = i;
     }
     if (exit < 0) return c;
     const Id next = cell2cell_[std::size_t(c) * (Dim + 1) + exit];

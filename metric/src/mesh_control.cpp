@@ -193,18 +193,20 @@ std::shared_ptr<const SizeField<Dim>> size_field_from_json(const json& spec,
   return std::make_shared<const SourcedSizeField<Dim>>(base, std::move(sources));
 }
 
-template <int Dim>
-std::shared_ptr<const SizeField<Dim>> read_size_field(const std::string& path) {
+json read_json_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "cannot open the file");
-  json spec;
   try {
-    spec = json::parse(in);
+    return json::parse(in);
   } catch (const json::parse_error& e) {
     // nlohmann's message carries the line and column.
     throw InputError(path, "", std::string("not valid JSON: ") + e.what());
   }
-  return size_field_from_json<Dim>(spec, path);
+}
+
+template <int Dim>
+std::shared_ptr<const SizeField<Dim>> read_size_field(const std::string& path) {
+  return size_field_from_json<Dim>(read_json_file(path), path);
 }
 
 template <int Dim>

@@ -112,15 +112,7 @@ Domain2 domain_from_json(const json& spec, const std::string& file) {
 }
 
 Domain2 read_domain_2d(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "", "cannot open the file");
-  json spec;
-  try {
-    spec = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
-  }
-  return domain_from_json(spec, path);
+  return domain_from_json(read_json_file(path), path);
 }
 
 Boundary2 discretize_boundary(const Domain2& domain, const SizeField<2>& field) {

@@ -22,6 +22,16 @@ double orient3d(const double* a, const double* b, const double* c, const double*
 
 inline int sign(double x) { return (x > 0) - (x < 0); }
 
+// orient2d or orient3d of a simplex given as Dim + 1 points.
+template <int Dim>
+double orient(const std::array<const double*, Dim + 1>& p) {
+  if constexpr (Dim == 2) {
+    return orient2d(p[0], p[1], p[2]);
+  } else {
+    return orient3d(p[0], p[1], p[2], p[3]);
+  }
+}
+
 // How two objects meet. Ordered: a larger value is a stronger contact.
 enum class Contact {
   none = 0,      // disjoint

@@ -16,6 +16,10 @@ template <int Dim>
 std::shared_ptr<const SizeField<Dim>> size_field_from_json(const nlohmann::json& spec,
                                                            const std::string& file);
 
+// The JSON document in a file; InputError when it cannot be read or parsed (with the line
+// and column nlohmann reports).
+nlohmann::json read_json_file(const std::string& path);
+
 // Reads a mesh control file; its "dimension" must be Dim.
 template <int Dim>
 std::shared_ptr<const SizeField<Dim>> read_size_field(const std::string& path);
