@@ -41,15 +41,7 @@ const BackgroundMesh<Dim>& background(int cells) {
       m = test::cube_mesh(int(std::lround(std::cbrt(cells / 6.0))));
     }
     const double h = 1.0 / std::pow(m.num_cells() / (Dim == 2 ? 2.0 : 6.0), 1.0 / Dim);
-    std::mt19937_64 rng(1);
-    std::uniform_real_distribution<double> u(-0.2 * h, 0.2 * h);
-    for (Id v = 0; v < m.num_verts(); ++v) {
-      auto p = m.point(v);
-      bool interior = true;
-      for (int k = 0; k < Dim; ++k) interior = interior && p[k] > 0 && p[k] < 1;
-      if (interior)
-        for (int k = 0; k < Dim; ++k) p[k] += u(rng);
-    }
+    test::jiggle(m, 0.2 * h, 1);
     std::vector<NodalMetric<Dim>> nodal;
     for (Id v = 0; v < m.num_verts(); ++v)
       nodal.push_back(NodalMetric<Dim>::from_transformation(linear_t<Dim>(m.point(v))));

@@ -19,17 +19,18 @@ Matrix<Dim> metric_tensor(const MeshParameters<Dim>& p) {
 }
 
 namespace {
-// Eigen's solver returns eigenvalues in increasing order; spacings are stored smallest first,
-// so the largest eigenvalue (of T or M) comes first.
-template <int Dim>
-MeshParameters<Dim> from_eigen(const Matrix<Dim>& s, double power) {
+// The eigenvectors of s as directions, spacing(eigenvalue) as spacings. Eigen's solver returns
+// eigenvalues in increasing order, and every spacing here decreases with its eigenvalue, so
+// taking them from the largest keeps the spacings smallest first.
+template <int Dim, class Spacing>
+MeshParameters<Dim> from_eigen(const Matrix<Dim>& s, Spacing spacing) {
   Eigen::SelfAdjointEigenSolver<Matrix<Dim>> eig(s);
   assert(eig.info() == Eigen::Success);
   MeshParameters<Dim> p;
   for (int i = 0; i < Dim; ++i) {
     const int j = Dim - 1 - i;
     p.directions.col(i) = eig.eigenvectors().col(j);
-    p.spacings[i] = std::pow(eig.eigenvalues()[j], power);
+    p.spacings[i] = spacing(eig.eigenvalues()[j]);
   }
   return p;
 }
@@ -37,12 +38,12 @@ MeshParameters<Dim> from_eigen(const Matrix<Dim>& s, double power) {
 
 template <int Dim>
 MeshParameters<Dim> parameters_from_transformation(const Matrix<Dim>& t) {
-  return from_eigen<Dim>(t, -1.0);
+  return from_eigen<Dim>(t, [](double lambda) { return 1.0 / lambda; });
 }
 
 template <int Dim>
 MeshParameters<Dim> parameters_from_metric(const Matrix<Dim>& m) {
-  return from_eigen<Dim>(m, -0.5);
+  return from_eigen<Dim>(m, [](double lambda) { return 1.0 / std::sqrt(lambda); });
 }
 
 template <int Dim>
@@ -53,15 +54,7 @@ Matrix<Dim> log_metric(const MeshParameters<Dim>& p) {
 
 template <int Dim>
 MeshParameters<Dim> parameters_from_log_metric(const Matrix<Dim>& log_m) {
-  Eigen::SelfAdjointEigenSolver<Matrix<Dim>> eig(log_m);
-  assert(eig.info() == Eigen::Success);
-  MeshParameters<Dim> p;
-  for (int i = 0; i < Dim; ++i) {
-    const int j = Dim - 1 - i;
-    p.directions.col(i) = eig.eigenvectors().col(j);
-    p.spacings[i] = std::exp(-0.5 * eig.eigenvalues()[j]);
-  }
-  return p;
+  return from_eigen<Dim>(log_m, [](double lambda) { return std::exp(-0.5 * lambda); });
 }
 
 template <int Dim>

@@ -34,20 +34,6 @@ std::vector<NodalMetric<Dim>> linear_nodal(const SimplexMesh<Dim>& m) {
   return nodal;
 }
 
-// Interior vertices moved at random, so that cells are not aligned with the axes.
-template <int Dim>
-void jiggle(SimplexMesh<Dim>& m, double amount, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-amount, amount);
-  for (Id v = 0; v < m.num_verts(); ++v) {
-    auto p = m.point(v);
-    bool interior = true;
-    for (int k = 0; k < Dim; ++k) interior = interior && p[k] > 0 && p[k] < 1;
-    if (interior)
-      for (int k = 0; k < Dim; ++k) p[k] += u(rng);
-  }
-}
-
 template <int Dim>
 predicates::Location where(const SimplexMesh<Dim>& m, Id c, const Vector<Dim>& x) {
   const auto cv = m.cell(c);
@@ -142,12 +128,12 @@ TEST(BackgroundMesh, Locate2dStructuredAgainstBruteForce) {
 }
 TEST(BackgroundMesh, Locate2dDistortedAgainstBruteForce) {
   Mesh2 m = test::square_mesh(16);
-  jiggle(m, 0.02, 2);
+  test::jiggle(m, 0.02, 2);
   locate_against_brute_force(m, 10000, 3);
 }
 TEST(BackgroundMesh, Locate3dAgainstBruteForce) {
   Mesh3 m = test::cube_mesh(5);
-  jiggle(m, 0.03, 4);
+  test::jiggle(m, 0.03, 4);
   locate_against_brute_force(m, 3000, 5);
 }
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <numeric>
+#include <random>
 
 namespace aftmesh::test {
 
@@ -53,6 +54,21 @@ inline Mesh3 cube_mesh(int n) {
       }
   set_boundary_facets(m, 1);
   return m;
+}
+
+// Interior vertices (those off the unit square's or cube's boundary) moved by up to `amount`
+// in each coordinate, so that cells are no longer aligned with the axes.
+template <int Dim>
+void jiggle(SimplexMesh<Dim>& m, double amount, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-amount, amount);
+  for (Id v = 0; v < m.num_verts(); ++v) {
+    auto p = m.point(v);
+    bool interior = true;
+    for (int k = 0; k < Dim; ++k) interior = interior && p[k] > 0 && p[k] < 1;
+    if (interior)
+      for (int k = 0; k < Dim; ++k) p[k] += u(rng);
+  }
 }
 
 }  // namespace aftmesh::test
