@@ -80,13 +80,8 @@ void add_mesh_command(CLI::App& app, Run& run) {
       if (result.status != Aft2Result::Status::done)
         throw WorkError(o->domain + ": " + result.message);
       {
-        // 17.3.12: diagonal swapping, then spring smoothing, then swapping once more.
         Progress progress("improving");
-        for (int round = 0; round < 3; ++round) {
-          swap_diagonals(result.mesh, *field);
-          smooth(result.mesh, 3);
-        }
-        swap_diagonals(result.mesh, *field);
+        improve_mesh_2d(result.mesh, *field);
       }
       CheckOptions check_options;
       check_options.expected_measure = boundary.area;

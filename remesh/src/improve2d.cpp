@@ -146,4 +146,15 @@ std::size_t smooth(Mesh2& m, int iterations) {
   return moves;
 }
 
+ImproveStats improve_mesh_2d(Mesh2& m, const SizeField<2>& field) {
+  // 17.3.12: diagonal swapping, then spring smoothing, three rounds, then swapping once more.
+  ImproveStats stats;
+  for (int round = 0; round < 3; ++round) {
+    stats.swaps += swap_diagonals(m, field);
+    stats.moves += smooth(m, 3);
+  }
+  stats.swaps += swap_diagonals(m, field);
+  return stats;
+}
+
 }  // namespace aftmesh

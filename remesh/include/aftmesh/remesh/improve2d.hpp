@@ -18,4 +18,11 @@ std::size_t swap_diagonals(Mesh2& mesh, const SizeField<2>& field, int max_passe
 // times; a move that would invert or flatten a triangle is not made. Returns the moves made.
 std::size_t smooth(Mesh2& mesh, int iterations = 4);
 
+// The quality enhancement the generators apply after advance_front_2d: rounds of swapping and
+// smoothing, then a last swap.
+struct ImproveStats {
+  std::size_t swaps = 0, moves = 0;
+};
+ImproveStats improve_mesh_2d(Mesh2& mesh, const SizeField<2>& field);
+
 }  // namespace aftmesh
