@@ -2,16 +2,21 @@
 
 #include <aftmesh/core/error.hpp>
 #include <aftmesh/core/validation.hpp>
+#include <aftmesh/metric/mesh_control.hpp>
 #include <aftmesh/remesh/domain2d.hpp>
 #include <aftmesh/remesh/improve2d.hpp>
 #include <aftmesh/remesh/quality.hpp>
+#include <aftmesh/solver_io/atomic_file.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <type_traits>
 
+#include "histogram.hpp"
 #include "plot.hpp"
 #include "progress.hpp"
 
@@ -23,13 +28,39 @@ AnyMesh read_input(const std::string& path) {
   return read_mesh(path);
 }
 
-nlohmann::json to_json(const QualityReport& r, const MeshCheck& check) {
+nlohmann::json to_json(const Distribution& d) {
+  return {{"title", d.title},
+          {"optimal", d.optimal},
+          {"count", d.count},
+          {"min", d.min},
+          {"mean", d.mean},
+          {"max", d.max},
+          {"std", d.stddev},
+          {"band", {d.band_min, d.band_max}},
+          {"in_band", d.in_band},
+          {"in_band_fraction", d.in_band_fraction()},
+          {"histogram",
+           {{"min", d.histogram_min},
+            {"max", d.histogram_max},
+            {"bin_width", d.bin_width()},
+            {"counts", d.histogram},
+            {"below", d.below},
+            {"above", d.above}}}};
+}
+
+// The full report: counts, the metric measured against, each 17.3.15 distribution with its
+// histogram, and the validity checks.
+nlohmann::json to_json(const QualityReport& r, const MeshCheck& check,
+                       const nlohmann::json& metric) {
   nlohmann::json j;
   j["dimension"] = r.dim;
   j["vertices"] = r.vertices;
   j["cells"] = r.cells;
   j["boundary_facets"] = r.boundary_facets;
   j["measure"] = r.measure;
+  j["metric"] = metric;
+  j["metric_measure"] = r.metric_measure;
+  // The summaries the report had before the distributions (same keys), then the distributions.
   j["mean_ratio"] = {{"min", r.min_quality},
                      {"mean", r.mean_quality},
                      {"below_0.5", r.below_half},
@@ -37,9 +68,41 @@ nlohmann::json to_json(const QualityReport& r, const MeshCheck& check) {
   j[r.dim == 2 ? "angles" : "dihedral_angles"] = {
       {"min", r.min_angle}, {"max", r.max_angle}, {"histogram_10deg", r.angle_histogram}};
   j["edge_length"] = {{"min", r.min_edge}, {"mean", r.mean_edge}, {"max", r.max_edge}};
+  for (const Distribution* d : r.distributions()) j["indicators"][d->key] = to_json(*d);
   j["valid"] = check.ok();
   j["problems"] = check.problems;
   return j;
+}
+
+// The size field of `aftmesh quality --metric FILE`: a mesh control file
+// (docs/mesh_control.md), or a 2D domain file (docs/domain.md), whose "spacing" is taken.
+template <int Dim>
+std::shared_ptr<const SizeField<Dim>> metric_from_json(const nlohmann::json& spec,
+                                                       const std::string& path) {
+  if (spec.is_object() && spec.contains("loops")) {
+    if constexpr (Dim == 2) {
+      return domain_from_json(spec, path).spacing;
+    } else {
+      throw InputError(path, "", "a 2D domain file cannot give the metric of a 3D mesh");
+    }
+  }
+  return size_field_from_json<Dim>(spec, path);
+}
+
+// `--json FILE`: written through an AtomicFile; "-" is stdout.
+void write_json(const std::string& path, const nlohmann::json& j) {
+  if (path == "-") {
+    std::printf("%s\n", j.dump(2).c_str());
+    return;
+  }
+  AtomicFile file(path);
+  {
+    std::ofstream out(file.temp_path());
+    out << j.dump(2) << '\n';
+    out.close();
+    if (!out) throw WorkError(path + ": cannot write the file");
+  }
+  file.commit();
 }
 
 }  // namespace
@@ -102,22 +165,53 @@ void add_mesh_command(CLI::App& app, Run& run) {
 
 void add_quality_command(CLI::App& app, Run& run) {
   struct Options {
-    std::string mesh;
-    bool json = false;
+    std::string mesh, metric, json, png;
+    double size = 0;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "quality", "Check a mesh's validity and print its quality statistics (17.3.15)");
   cmd->add_option("MESH", o->mesh, "Mesh file (.mesh)")->required();
-  cmd->add_flag("--json", o->json, "Print the report as JSON");
+  CLI::Option* size =
+      cmd->add_option("--size", o->size, "Measure against a uniform isotropic size H")
+          ->type_name("H")
+          ->check(CLI::PositiveNumber);
+  cmd->add_option("--metric", o->metric,
+                  "Measure in the metric of a mesh control file (docs/mesh_control.md) or of a "
+                  "2D domain file's spacing")
+      ->type_name("FILE")
+      ->excludes(size);
+  cmd->add_option("--json", o->json,
+                  "Write the full report, histograms included, as JSON to FILE ('-': stdout, "
+                  "instead of the table)")
+      ->type_name("FILE");
+  cmd->add_option("--png", o->png,
+                  "Draw the histograms (Figure 17.16) to FILE (.png, .svg or .pdf)")
+      ->type_name("FILE");
   cmd->footer(
+      "Indicators, in the metric (--size, --metric; unit size without either), against their\n"
+      "optimal values: angles (dihedral in 3D), side lengths, elements around interior nodes\n"
+      "(around interior sides in 3D), radius ratio, mean ratio.\n"
       "Checks: positive cells, conforming facets, boundary facets, duplicate and unused\n"
       "vertices, cell measure against the measure the boundary encloses. Exit code 1 when the\n"
       "mesh is invalid.");
   cmd->callback([o, &run] {
     run = [o] {
+      if (!o->png.empty()) check_histogram_path(o->png);
+      nlohmann::json metric = {{"kind", "unit"}}, spec;
+      if (o->size > 0) metric = {{"kind", "size"}, {"size", o->size}};
+      if (!o->metric.empty()) {
+        metric = {{"kind", "file"}, {"file", o->metric}};
+        spec = read_json_file(o->metric);  // read before the mesh: fail early
+      }
       return std::visit(
           [&](const auto& mesh) {
+            constexpr int dim = std::decay_t<decltype(mesh)>::dim;
+            std::shared_ptr<const SizeField<dim>> field;
+            if (o->size > 0)
+              field =
+                  std::make_shared<ConstantSizeField<dim>>(MeshParameters<dim>::isotropic(o->size));
+            if (!o->metric.empty()) field = metric_from_json<dim>(spec, o->metric);
             MeshCheck check;
             QualityReport report;
             {
@@ -126,14 +220,27 @@ void add_quality_command(CLI::App& app, Run& run) {
             }
             {
               Progress progress("measuring quality");
-              report = quality_report(mesh);
+              report = field ? quality_report(mesh, *field) : quality_report(mesh);
             }
-            if (o->json) {
-              std::printf("%s\n", to_json(report, check).dump(2).c_str());
-            } else {
+            const std::string against = o->size > 0 ? "uniform size " + metric["size"].dump()
+                                        : field     ? o->metric
+                                                    : "none (unit size)";
+            if (o->json != "-") {
               std::printf("%s: %s", o->mesh.c_str(), format(report).c_str());
+              std::printf("metric: %s\n", against.c_str());
               std::printf("validity: %s\n", check.ok() ? "valid" : "INVALID");
               for (const std::string& p : check.problems) std::printf("  %s\n", p.c_str());
+            }
+            if (!o->json.empty()) {
+              Progress progress("writing " + o->json);
+              write_json(o->json, to_json(report, check, metric));
+            }
+            if (!o->png.empty()) {
+              Progress progress("drawing " + o->png);
+              plot_histograms(report, o->png,
+                              o->mesh + ": " + std::to_string(report.cells) +
+                                  (dim == 2 ? " triangles" : " tetrahedra") + ", metric " +
+                                  against);
             }
             return check.ok() ? 0 : 1;
           },

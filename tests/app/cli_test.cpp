@@ -3,10 +3,15 @@
 
 #include <sys/wait.h>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -113,9 +118,171 @@ TEST(Cli, QualityOfTheBundledCase) {
   Result r = run("quality " AFTMESH_CASES "/cylinder/cylinder.mesh");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("validity: valid"), std::string::npos) << r.out;
-  r = run("quality --json " AFTMESH_CASES "/cylinder/cylinder.mesh");
+  // --json -: the report on stdout, and nothing else there.
+  r = run("quality --json - " AFTMESH_CASES "/cylinder/cylinder.mesh");
   EXPECT_EQ(r.code, 0);
-  EXPECT_NE(r.out.find("\"valid\": true"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("valid"), true);
+  EXPECT_EQ(j.at("metric").at("kind"), "unit");
+}
+
+// The numbers of one row of the quality table: optimal, min, mean, max, std, % in band.
+std::vector<double> table_row(const std::string& out, const std::string& indicator) {
+  const std::size_t at = out.find("\n" + indicator + " ");
+  if (at == std::string::npos) return {};
+  std::istringstream line(
+      out.substr(at + 1 + indicator.size(), out.find('\n', at + 1) - at - 1 - indicator.size()));
+  std::vector<double> row(6);
+  for (double& x : row) line >> x;
+  return line ? row : std::vector<double>{};
+}
+
+// The table, from its header to the metric line.
+std::string table(const std::string& out) {
+  const std::size_t begin = out.find("indicator "), end = out.find("metric: ");
+  return begin < end && end != std::string::npos ? out.substr(begin, end - begin) : "";
+}
+
+TEST(Cli, QualityAgainstAUniformSize) {
+  const std::string mesh = AFTMESH_CASES "/cylinder/cylinder.mesh";
+  const Result unit = run("quality " + mesh);
+  const Result r = run("quality " + mesh + " --size 0.02");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("metric: uniform size 0.02\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("validity: valid"), std::string::npos) << r.out;
+  const std::vector<double> side = table_row(r.out, "side length");
+  const std::vector<double> side_unit = table_row(unit.out, "side length");
+  ASSERT_EQ(side.size(), 6u) << r.out;
+  ASSERT_EQ(side_unit.size(), 6u) << unit.out;
+  EXPECT_EQ(side[0], 1);  // optimal
+  // Lengths scale by 1/H; shapes do not change.
+  EXPECT_NEAR(side[2], side_unit[2] / 0.02, 1e-3 * side[2]);
+  EXPECT_GT(side[5], side_unit[5]);  // more sides in [1/sqrt 2, sqrt 2]
+  for (const char* indicator :
+       {"angle (degrees)", "elements around a node (interior)", "radius ratio 2r/R"}) {
+    const std::vector<double> a = table_row(r.out, indicator), b = table_row(unit.out, indicator);
+    ASSERT_EQ(a.size(), 6u) << indicator << r.out;
+    EXPECT_EQ(a, b) << indicator;
+  }
+  const std::vector<double> angle = table_row(r.out, "angle (degrees)");
+  EXPECT_EQ(angle[0], 60);
+  EXPECT_GT(angle[1], 20);          // min
+  EXPECT_LT(angle[3], 140);         // max
+  EXPECT_NEAR(angle[2], 60, 1e-3);  // the angles of each triangle sum to 180
+  EXPECT_EQ(table_row(r.out, "elements around a node (interior)")[0], 6);
+}
+
+TEST(Cli, QualityInTheMetricOfAFile) {
+  const std::string mesh = AFTMESH_CASES "/cylinder/cylinder.mesh";
+  // A mesh control file with a constant spacing measures as --size with that spacing.
+  const std::string control = temp("control.json");
+  std::ofstream(control) << R"({"dimension": 2, "constant": {"spacing": 0.02}})";
+  const Result by_size = run("quality " + mesh + " --size 0.02");
+  Result r = run("quality " + mesh + " --metric " + control);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("metric: " + control + "\n"), std::string::npos) << r.out;
+  EXPECT_FALSE(table(r.out).empty()) << r.out;
+  EXPECT_EQ(table(r.out), table(by_size.out));
+  // A 2D domain file: its "spacing" (0.05 for the square).
+  r = run("quality " + mesh + " --metric " AFTMESH_CASES "/square/domain.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(table(r.out), table(run("quality " + mesh + " --size 0.05").out));
+  // An anisotropic metric changes the angles.
+  std::ofstream(control)
+      << R"({"constant": {"directions": [[1, 0], [0, 1]], "spacings": [0.005, 0.05]}})";
+  r = run("quality " + mesh + " --metric " + control);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(table_row(r.out, "angle (degrees)")[4], table_row(by_size.out, "angle (degrees)")[4]);
+}
+
+TEST(Cli, QualityBadMetricFileIsBadInput) {
+  const std::string mesh = AFTMESH_CASES "/cylinder/cylinder.mesh";
+  const std::string bad = temp("negative.json");
+  std::ofstream(bad) << R"({"constant": {"spacing": -1}})";
+  Result r = run("quality " + mesh + " --metric " + bad);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_EQ(r.err.rfind("aftmesh: error: " + bad + ":constant: ", 0), 0u) << r.err;
+  const std::string broken = temp("broken.json");
+  std::ofstream(broken) << R"({"constant": )";
+  r = run("quality " + mesh + " --metric " + broken);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_EQ(r.err.rfind("aftmesh: error: " + broken + ": not valid JSON", 0), 0u) << r.err;
+  r = run("quality " + mesh + " --metric " + temp("absent.json"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "aftmesh: error: " + temp("absent.json") + ": cannot open the file\n");
+  // A 3D mesh control for a 2D mesh names the dimension.
+  std::ofstream(bad) << R"({"dimension": 3, "constant": {"spacing": 1}})";
+  r = run("quality " + mesh + " --metric " + bad);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err.rfind("aftmesh: error: " + bad + ":dimension: ", 0), 0u) << r.err;
+  // --size and --metric exclude each other.
+  r = run("quality " + mesh + " --size 1 --metric " + bad);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+}
+
+TEST(Cli, QualityJsonFileHoldsTheNumbers) {
+  const std::string out = temp("quality.json");
+  fs::remove(out);
+  const Result r =
+      run("quality " AFTMESH_CASES "/cylinder/cylinder.mesh --size 0.02 --json " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(table(r.out).empty()) << r.out;  // the table still goes to stdout
+  std::ifstream in(out);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("dimension"), 2);
+  EXPECT_EQ(j.at("metric").at("kind"), "size");
+  EXPECT_EQ(j.at("metric").at("size"), 0.02);
+  EXPECT_EQ(j.at("valid"), true);
+  const std::size_t cells = j.at("cells");
+  EXPECT_NE(r.out.find(std::to_string(cells) + " triangles"), std::string::npos);
+  const nlohmann::json& angle = j.at("indicators").at("angle");
+  EXPECT_EQ(angle.at("count"), 3 * cells);
+  EXPECT_EQ(angle.at("optimal"), 60);
+  EXPECT_EQ(angle.at("band"), nlohmann::json::array({40, 80}));
+  // The histogram accounts for every value.
+  std::size_t total = angle.at("histogram").at("below").get<std::size_t>() +
+                      angle.at("histogram").at("above").get<std::size_t>();
+  for (std::size_t c : angle.at("histogram").at("counts")) total += c;
+  EXPECT_EQ(total, 3 * cells);
+  EXPECT_EQ(angle.at("histogram").at("counts").size(), 36u);
+  // The numbers are the table's.
+  for (const auto& [key, title] : {std::pair{"side_length", "side length"},
+                                   {"radius_ratio", "radius ratio 2r/R"},
+                                   {"elements_around_node", "elements around a node (interior)"}}) {
+    const nlohmann::json& d = j.at("indicators").at(key);
+    const std::vector<double> row = table_row(r.out, title);
+    ASSERT_EQ(row.size(), 6u) << key;
+    EXPECT_NEAR(d.at("mean").get<double>(), row[2], 1e-3 * std::abs(row[2])) << key;
+    EXPECT_NEAR(d.at("max").get<double>(), row[3], 1e-3 * std::abs(row[3])) << key;
+    EXPECT_NEAR(100 * d.at("in_band_fraction").get<double>(), row[5], 0.006) << key;
+  }
+  for (const auto& e : fs::directory_iterator(fs::path(out).parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST(Cli, QualityPngHistograms) {
+  const std::string png = temp("quality.png");
+  fs::remove(png);
+  Result r = run("quality " AFTMESH_CASES "/cylinder/cylinder.mesh --size 0.02 --png " + png);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(png, std::ios::binary);
+  std::array<char, 8> magic{};
+  in.read(magic.data(), 8);
+  EXPECT_EQ(std::string(magic.data(), 8), "\x89PNG\r\n\x1a\n");
+  const std::string svg = temp("quality.svg");
+  r = run("quality " AFTMESH_CASES "/cylinder/cylinder.mesh --png " + svg);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream svg_in(svg);
+  const std::string text(std::istreambuf_iterator<char>(svg_in), {});
+  EXPECT_NE(text.find("<svg"), std::string::npos);
+  // An unknown picture format is bad input, found before any work: nothing on stdout.
+  r = run("quality " AFTMESH_CASES "/cylinder/cylinder.mesh --png " + temp("q.bmp"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_FALSE(fs::exists(temp("q.bmp")));
 }
 
 TEST(Cli, QualityOfAnInvalidMeshExitsOne) {
