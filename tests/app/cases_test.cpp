@@ -1,0 +1,119 @@
+// Every case of cases/ (each folder with a domain.json, found when the tests run) meshed by the
+// tool as a user runs it: `aftmesh mesh` succeeds, `aftmesh quality` finds the mesh valid
+// (positive cells, conforming, boundary, area), with the boundary the generator reported and a
+// floor on the smallest angle (17.3.15).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <sys/wait.h>
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The cases the documentation shows (docs/cases.md): deleting one must fail a test.
+const std::vector<std::string> kExpected = {
+    "disk",   "fig17-10-point-source", "fig17-5-circle", "fig17-9-background", "naca0012",
+    "square", "square-hole",           "three-holes"};
+
+// The smallest angle every case keeps, in degrees; none for the stretched case, whose
+// Euclidean angles are small by design.
+constexpr double kMinAngleFloor = 20;
+const std::set<std::string> kStretched = {"fig17-9-background"};
+
+std::vector<std::string> case_names() {
+  std::vector<std::string> names;
+  for (const fs::directory_entry& e : fs::directory_iterator(AFTMESH_CASES))
+    if (fs::exists(e.path() / "domain.json")) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+class Case : public ::testing::TestWithParam<std::string> {
+ protected:
+  // A folder of this test's own, unique to the process: ctest runs tests in parallel.
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("aftmesh_case_" + GetParam() + "_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Result run(const std::string& args) const {
+    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
+    const std::string command = std::string(AFTMESH_EXECUTABLE) + " " + args + " >" + out.string() +
+                                " 2>" + err.string() + " </dev/null";
+    const int status = std::system(command.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  }
+
+  fs::path dir_;
+};
+
+TEST_P(Case, MeshesToAValidMesh) {
+  const std::string domain = std::string(AFTMESH_CASES) + "/" + GetParam() + "/domain.json";
+  const std::string mesh = (dir_ / "mesh.mesh").string();
+  Result r = run("mesh " + domain + " -o " + mesh);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex(R"((\d+) triangles, (\d+) boundary sides)")))
+      << r.out;
+  const unsigned long triangles = std::stoul(m[1]), sides = std::stoul(m[2]);
+  EXPECT_GT(triangles, 0u);
+  EXPECT_GT(sides, 0u);
+
+  // The JSON report, the stable form for programs (keys in any order).
+  r = run("quality --json - " + mesh);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("\"valid\": true"), std::string::npos) << r.out;
+  auto number = [&](const std::string& pattern) {
+    std::smatch n;
+    EXPECT_TRUE(std::regex_search(r.out, n, std::regex(pattern))) << pattern << " in " << r.out;
+    return n.empty() ? -1.0 : std::stod(n[1]);
+  };
+  // The file holds what the generator made: the same cells and boundary sides.
+  EXPECT_EQ(number(R"re("cells":\s*(\d+))re"), static_cast<double>(triangles));
+  EXPECT_EQ(number(R"re("boundary_facets":\s*(\d+))re"), static_cast<double>(sides));
+  const double min_angle = number(R"re("angles":\s*\{[^}]*"min":\s*([-+0-9.eE]+))re");
+  EXPECT_GT(min_angle, 0);
+  if (!kStretched.count(GetParam())) {
+    EXPECT_GT(min_angle, kMinAngleFloor) << r.out;
+  }
+}
+
+// Test names: letters, digits and underscores only.
+std::string test_name(const ::testing::TestParamInfo<std::string>& param) {
+  std::string name = param.param;
+  std::replace(name.begin(), name.end(), '-', '_');
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, Case, ::testing::ValuesIn(case_names()), test_name);
+
+TEST(Cases, TheDocumentedCasesArePresent) {
+  const std::vector<std::string> names = case_names();
+  for (const std::string& expected : kExpected)
+    EXPECT_TRUE(std::binary_search(names.begin(), names.end(), expected))
+        << "cases/" << expected << "/domain.json is missing";
+}
+
+}  // namespace
