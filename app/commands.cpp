@@ -7,10 +7,16 @@
 #include <aftmesh/remesh/quality.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include "plot.hpp"
 #include "progress.hpp"
@@ -48,6 +54,7 @@ void add_mesh_command(CLI::App& app, Run& run) {
   struct Options {
     std::string domain, output;
     double size = 0;
+    bool timings = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("mesh", "Mesh a 2D domain with the advancing front (17.3.11)");
@@ -55,8 +62,26 @@ void add_mesh_command(CLI::App& app, Run& run) {
   cmd->add_option("-o,--output", o->output, "Mesh to write (.mesh)")->required();
   cmd->add_option("--size", o->size, "Override the spacing with a uniform isotropic size H")
       ->check(CLI::PositiveNumber);
+  cmd->add_flag("--timings", o->timings,
+                "Print the time of each stage and the generator's counts on stdout");
   cmd->callback([o, &run] {
     run = [o] {
+      using Clock = std::chrono::steady_clock;
+      struct Lap {
+        std::string stage;
+        double wall, cpu;
+      };
+      std::vector<Lap> times;
+      Clock::time_point start = Clock::now();
+      std::clock_t cpu_start = std::clock();
+      auto lap = [&](const char* stage) {
+        const Clock::time_point now = Clock::now();
+        const std::clock_t cpu_now = std::clock();
+        times.push_back({stage, std::chrono::duration<double>(now - start).count(),
+                         double(cpu_now - cpu_start) / CLOCKS_PER_SEC});
+        start = now;
+        cpu_start = cpu_now;
+      };
       Domain2 domain;
       {
         Progress progress("reading " + o->domain);
@@ -70,6 +95,7 @@ void add_mesh_command(CLI::App& app, Run& run) {
         Progress progress("discretizing the boundary");
         boundary = discretize_boundary(domain, *field);
       }
+      lap("reading and discretizing");
       for (const std::string& w : boundary.warnings)
         std::fprintf(stderr, "aftmesh: warning: %s: %s\n", o->domain.c_str(), w.c_str());
       Aft2Result result;
@@ -77,24 +103,46 @@ void add_mesh_command(CLI::App& app, Run& run) {
         Progress progress("generating triangles");
         result = advance_front_2d(boundary.front, *field);
       }
+      lap("advancing front (17.3.11)");
       if (result.status != Aft2Result::Status::done)
         throw WorkError(o->domain + ": " + result.message);
+      std::optional<ImproveStats> improve;
       {
         Progress progress("improving");
-        improve_mesh_2d(result.mesh, *field);
+        improve.emplace(improve_mesh_2d(result.mesh, *field));
       }
+      lap("swapping and smoothing (17.3.12)");
       CheckOptions check_options;
       check_options.expected_measure = boundary.area;
       const MeshCheck check = check_mesh(result.mesh, check_options);
       if (!check.ok())
         throw WorkError(o->domain + ": the generated mesh is invalid: " + check.problems.front());
+      lap("validity check");
       {
         Progress progress("writing " + o->output);
         write_mesh(o->output, result.mesh);
       }
+      lap("writing");
       std::printf("%s: %u vertices, %u triangles, %u boundary sides -> %s\n", o->domain.c_str(),
                   result.mesh.num_verts(), result.mesh.num_cells(), result.mesh.num_facets(),
                   o->output.c_str());
+      if (o->timings) {
+        Lap total{"total", 0, 0};
+        std::printf("  %-34s %9s %9s\n", "stage", "wall (s)", "cpu (s)");
+        for (const Lap& t : times) {
+          std::printf("  %-34s %9.3f %9.3f\n", t.stage.c_str(), t.wall, t.cpu);
+          total.wall += t.wall;
+          total.cpu += t.cpu;
+        }
+        std::printf("  %-34s %9.3f %9.3f (%.2f us per triangle, wall)\n", "total", total.wall,
+                    total.cpu, 1e6 * total.wall / std::max<double>(result.mesh.num_cells(), 1));
+        const Aft2Stats& st = result.stats;
+        std::printf(
+            "  front steps %zu, retries %zu, recoveries %zu; existing nodes chosen %zu, "
+            "new points %zu; swaps %zu, smoothing moves %zu, splits %zu, collapses %zu\n",
+            st.steps, st.retries, st.recoveries, st.existing_node_chosen, st.new_node_chosen,
+            improve->swaps, improve->moves, improve->splits, improve->collapses);
+      }
       return 0;
     };
   });

@@ -58,8 +58,23 @@ std::vector<FacetRecord<Dim>> sorted_cell_facets(const SimplexMesh<Dim>& mesh) {
       facets.push_back(r);
     }
   }
-  std::sort(facets.begin(), facets.end());
-  return facets;
+  // Counting sort on the smallest vertex id, then each (short) bucket by the full order:
+  // linear in the number of facets and cache-friendly, where one std::sort over all records
+  // took a quarter of a 2D generation run.
+  std::size_t buckets = 0;  // from the records, not num_verts: safe on any ids
+  for (const auto& r : facets) buckets = std::max(buckets, std::size_t(r.key[0]) + 1);
+  std::vector<std::size_t> start(buckets + 1, 0);
+  for (const auto& r : facets) ++start[std::size_t(r.key[0]) + 1];
+  for (std::size_t v = 1; v < start.size(); ++v) start[v] += start[v - 1];
+  std::vector<FacetRecord<Dim>> sorted(facets.size());
+  {
+    std::vector<std::size_t> next(start.begin(), start.end() - 1);
+    for (const auto& r : facets) sorted[next[r.key[0]]++] = r;
+  }
+  for (std::size_t v = 0; v + 1 < start.size(); ++v)
+    if (start[v + 1] - start[v] > 1)
+      std::sort(sorted.begin() + long(start[v]), sorted.begin() + long(start[v + 1]));
+  return sorted;
 }
 
 }  // namespace aftmesh::detail

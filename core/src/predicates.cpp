@@ -251,6 +251,10 @@ double orient2d(const double* a, const double* b, const double* c) {
   const double left = (a[0] - c[0]) * (b[1] - c[1]);
   const double right = (a[1] - c[1]) * (b[0] - c[0]);
   const double det = left - right;
+  // Shewchuk's early exits: when the two products differ in sign or one is zero, det has the
+  // exact sign (a product of rounded differences is zero only when a difference is exactly
+  // zero). This catches repeated and axis-aligned points, common in meshes, without expansions.
+  if ((left > 0 && right <= 0) || (left < 0 && right >= 0) || left == 0) return det;
   const double bound = orient2d_bound * (std::abs(left) + std::abs(right));
   if (det > bound || -det > bound) return det;
   return orient2d_exact(a, b, c);

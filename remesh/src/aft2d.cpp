@@ -9,7 +9,7 @@
 //  - A side without a consistent candidate is delayed and retried (the chapter leaves recovery
 //    unspecified); after Aft2Options::max_attempts a wider search runs (every relevant front
 //    node on the left, best angle first; more heights for new points) before giving up.
-#include <aftmesh/core/adt.hpp>
+#include <aftmesh/core/bucket_grid.hpp>
 #include <aftmesh/core/predicates.hpp>
 #include <aftmesh/remesh/aft2d.hpp>
 
@@ -18,7 +18,6 @@
 #include <cmath>
 #include <queue>
 #include <sstream>
-#include <unordered_map>
 
 namespace aftmesh {
 namespace {
@@ -38,10 +37,12 @@ class Generator {
   Generator(const Front2& front, const SizeField<2>& field, const Aft2Options& options)
       : field_(field),
         options_(options),
-        nodes_(bounds(front).first, bounds(front).second),
-        side_index_(bounds(front).first, bounds(front).second) {
+        nodes_(bounds(front).first, bounds(front).second, cell_size(front)),
+        side_index_(bounds(front).first, bounds(front).second, cell_size(front)) {
     for (const Vec& p : front.points) mesh_.add_vertex(p);
     degree_.assign(front.points.size(), 0);
+    slot_of_node_.assign(front.points.size(), no_id);
+    first_out_.assign(front.points.size(), no_id);
     for (std::size_t i = 0; i < front.sides.size(); ++i) {
       mesh_.add_facet(front.sides[i], front.markers.empty() ? 0 : front.markers[i]);
       add_side(front.sides[i][0], front.sides[i][1]);
@@ -51,9 +52,10 @@ class Generator {
   Aft2Result run() {
     Aft2Result result;
     while (!heap_.empty()) {
-      const auto [key, s] = heap_.top();
+      const Entry top = heap_.top();
       heap_.pop();
-      if (!sides_[s].alive || key != sides_[s].key) continue;  // stale entry
+      const Id s = top.side;
+      if (!sides_[s].alive || top.stamp != sides_[s].stamp) continue;  // stale entry
       ++stats_.steps;
       if (mesh_.num_cells() >= options_.max_triangles) {
         stall(result, s,
@@ -65,17 +67,21 @@ class Generator {
       if (++side.attempts < options_.max_attempts) {
         ++stats_.retries;
         side.key = side.length * (1 + 4 * side.attempts);  // delay: later sides may free it
-        heap_.push({side.key, s});
+        side.stamp = ++queued_;
+        heap_.push({side.key, s, side.stamp});
         continue;
       }
       ++stats_.recoveries;
       // Recovery: a wider search, every front node on the left a candidate.
-      if (!step(s, 2.0)) stalled_.push_back(s);
+      step(s, 2.0);  // if this fails too, the side is given up: it stays on the front
     }
-    if (!stalled_.empty()) {
-      stall(result, stalled_.front(), "no consistent triangle on this side");
-      return result;
-    }
+    // A side given up may have been closed later by a triangle of a neighbouring side; one
+    // still on the front is where the run stalled.
+    for (Id s = 0; s < sides_.size(); ++s)
+      if (sides_[s].alive) {
+        stall(result, s, "no consistent triangle on this side");
+        return result;
+      }
     result.mesh = std::move(mesh_);
     result.stats = stats_;
     return result;
@@ -85,9 +91,31 @@ class Generator {
   struct Side {
     Id a, b;
     double length, key;
+    Id next_out = no_id;  // the next front side leaving a (a short list per node)
     int attempts = 0;
     bool alive = true;
+    std::uint32_t stamp = 0;  // of its current heap entry
   };
+  struct Entry {  // the heap of sides, shortest first (step 1)
+    double key;
+    Id side;
+    std::uint32_t stamp;
+    // Equal keys in the order the sides were queued: the front advances layer by layer.
+    bool operator>(const Entry& o) const {
+      return key > o.key || (key == o.key && stamp > o.stamp);
+    }
+  };
+
+  // The buckets of the front's search grids: the median side of the initial front. See the
+  // note on the search structures below.
+  static double cell_size(const Front2& f) {
+    std::vector<double> lengths;
+    lengths.reserve(f.sides.size());
+    for (const auto& [a, b] : f.sides) lengths.push_back((f.points[b] - f.points[a]).norm());
+    if (lengths.empty()) return 1.0;
+    std::nth_element(lengths.begin(), lengths.begin() + long(lengths.size() / 2), lengths.end());
+    return lengths[lengths.size() / 2];
+  }
 
   static std::pair<Box, Box> bounds(const Front2& f) {
     Box lo{0, 0}, hi{1, 1};
@@ -99,28 +127,62 @@ class Generator {
     }
     return {lo, hi};
   }
-  static std::uint64_t key_of(Id a, Id b) { return (std::uint64_t(a) << 32) | b; }
+  // The front side a -> b, or no_id.
+  Id find_side(Id a, Id b) const {
+    for (Id s = first_out_[a]; s != no_id; s = sides_[s].next_out)
+      if (sides_[s].b == b) return s;
+    return no_id;
+  }
   Vec point(Id v) const { return mesh_.point(v); }
 
   void add_side(Id a, Id b) {
-    const Id s = static_cast<Id>(sides_.size());
+    // Side ids are reused, which keeps the side arrays and the grid as small as the front.
+    Id s;
+    if (free_sides_.empty()) {
+      s = static_cast<Id>(sides_.size());
+      sides_.emplace_back();
+    } else {
+      s = free_sides_.back();
+      free_sides_.pop_back();
+    }
     const Vec pa = point(a), pb = point(b);
-    sides_.push_back({a, b, (pb - pa).norm(), (pb - pa).norm()});
-    directed_[key_of(a, b)] = s;
+    const double length = (pb - pa).norm();
+    sides_[s] = {a, b, length, length, first_out_[a], 0, true, ++queued_};
+    first_out_[a] = s;
     side_index_.insert(s, {std::min(pa.x(), pb.x()), std::min(pa.y(), pb.y())},
                        {std::max(pa.x(), pb.x()), std::max(pa.y(), pb.y())});
     for (Id v : {a, b})
-      if (degree_[v]++ == 0) nodes_.insert(v, {point(v).x(), point(v).y()});
-    heap_.push({sides_[s].key, s});
+      if (degree_[v]++ == 0) {
+        Id slot;  // node slots are reused too
+        if (free_slots_.empty()) {
+          slot = static_cast<Id>(node_of_slot_.size());
+          node_of_slot_.push_back(v);
+        } else {
+          slot = free_slots_.back();
+          free_slots_.pop_back();
+          node_of_slot_[slot] = v;
+        }
+        slot_of_node_[v] = slot;
+        nodes_.insert(slot, {point(v).x(), point(v).y()}, {point(v).x(), point(v).y()});
+      }
+    heap_.push({sides_[s].key, s, sides_[s].stamp});
   }
 
   void remove_side(Id s) {
     Side& side = sides_[s];
     side.alive = false;
-    directed_.erase(key_of(side.a, side.b));
+    for (Id* link = &first_out_[side.a]; *link != no_id; link = &sides_[*link].next_out)
+      if (*link == s) {
+        *link = side.next_out;
+        break;
+      }
     side_index_.erase(s);
+    free_sides_.push_back(s);
     for (Id v : {side.a, side.b})
-      if (--degree_[v] == 0) nodes_.erase(v);
+      if (--degree_[v] == 0) {
+        nodes_.erase(slot_of_node_[v]);
+        free_slots_.push_back(slot_of_node_[v]);
+      }
   }
 
   // Step 7: store the triangle and update the front (17.3.4, Figure 17.4): a side used twice
@@ -130,9 +192,9 @@ class Generator {
     mesh_.add_cell({a, b, c});
     remove_side(s);
     for (const auto& [u, v] : {std::pair{a, c}, std::pair{c, b}}) {
-      const auto twin = directed_.find(key_of(v, u));
-      if (twin != directed_.end()) {
-        remove_side(twin->second);
+      const Id twin = find_side(v, u);
+      if (twin != no_id) {
+        remove_side(twin);
       } else {
         add_side(u, v);
       }
@@ -171,15 +233,16 @@ class Generator {
     if (!segment_clear(side.a, pa, c, pc, s) || !segment_clear(c, pc, side.b, pb, s)) return false;
     // No front node inside the triangle or on its sides (other than its own vertices).
     bool empty = true;
-    nodes_.search({std::min({pa.x(), pb.x(), pc.x()}), std::min({pa.y(), pb.y(), pc.y()})},
-                  {std::max({pa.x(), pb.x(), pc.x()}), std::max({pa.y(), pb.y(), pc.y()})},
-                  [&](Id v, const auto&) {
-                    if (!empty || v == side.a || v == side.b || v == c) return;
-                    const Vec pv = point(v);
-                    if (predicates::point_in_triangle(pv.data(), pa.data(), pb.data(), pc.data()) !=
-                        predicates::Location::outside)
-                      empty = false;
-                  });
+    nodes_.overlapping(
+        {std::min({pa.x(), pb.x(), pc.x()}), std::min({pa.y(), pb.y(), pc.y()})},
+        {std::max({pa.x(), pb.x(), pc.x()}), std::max({pa.y(), pb.y(), pc.y()})}, [&](Id slot) {
+          const Id v = node_of_slot_[slot];
+          if (!empty || v == side.a || v == side.b || v == c) return;
+          const Vec pv = point(v);
+          if (predicates::point_in_triangle(pv.data(), pa.data(), pb.data(), pc.data()) !=
+              predicates::Location::outside)
+            empty = false;
+        });
     return empty;
   }
 
@@ -191,10 +254,11 @@ class Generator {
   }
 
   // Does a front side other than s pass within `spacing` (normalized, around m) of point pc?
-  bool near_front(Id s, const Vec& pc, const Vec& m, const Matrix<2>& t, double spacing) const {
+  bool near_front(Id s, const Vec& pc, const Vec& m, const Matrix<2>& t, double t_inv_norm,
+                  double spacing) const {
     const Vec c = t * (pc - m);
-    // A physical box that holds the normalized disc: T^-1 stretches by at most 1/lambda_min(T).
-    const double reach = spacing * t.inverse().norm();
+    // A physical box that holds the normalized disc: T^-1 stretches by at most |T^-1|.
+    const double reach = spacing * t_inv_norm;
     bool near = false;
     side_index_.overlapping(
         {pc.x() - reach, pc.y() - reach}, {pc.x() + reach, pc.y() + reach}, [&](Id other) {
@@ -217,6 +281,7 @@ class Generator {
     const Vec m = 0.5 * (pa + pb);
     const Matrix<2> t = field_.transformation(m, &hint_);
     const Matrix<2> t_inv = t.inverse();
+    const double t_inv_norm = t_inv.norm();
     const Vec a = t * (pa - m), b = t * (pb - m);
     const double length = (b - a).norm();
     // Step 3: the ideal vertex, on the perpendicular through M, on the left, at delta1 from A, B.
@@ -228,32 +293,30 @@ class Generator {
     const double reach = (t_inv * (p1 + delta1 * n)).norm();
     double radius = std::max(3 * side.length, 1.5 * reach);
     if (wide) radius *= widen;
-    struct Candidate {
-      double order;  // circle centre along the height: the smallest first
-      Id node;       // no_id: a new point
-      Vec normalized;
-    };
-    std::vector<Candidate> candidates;
-    std::vector<Vec> nearby;  // relevant nodes in normalized space, for the proximity test
-    nodes_.search({m.x() - radius, m.y() - radius}, {m.x() + radius, m.y() + radius},
-                  [&](Id v, const auto&) {
-                    if (v == side.a || v == side.b) return;
-                    const Vec q = t * (point(v) - m);
-                    nearby.push_back(q);
-                    const double along = q.dot(n);
-                    if (along <= 0) return;  // not on the domain side
-                    // Step 4(a): front nodes inside the circle (P1, delta1); ordered by the
-                    // centre of the circle through A, B and the node, on the line M-P1.
-                    if (!wide && (q - p1).norm() >= delta1) return;
-                    const double centre = (q.squaredNorm() - 0.25 * length * length) / (2 * along);
-                    double order = centre;
-                    if (wide) {
-                      // Recovery: any node on the left, the best-shaped triangle first.
-                      const double la = (q - a).norm(), lb = (q - b).norm();
-                      order = -std::min({la, lb, length}) / std::max({la, lb, length});
-                    }
-                    candidates.push_back({order, v, q});
-                  });
+    std::vector<Candidate>& candidates = candidates_;
+    std::vector<Vec>& nearby = nearby_;  // relevant nodes in normalized space (proximity test)
+    candidates.clear();
+    nearby.clear();
+    nodes_.overlapping(
+        {m.x() - radius, m.y() - radius}, {m.x() + radius, m.y() + radius}, [&](Id slot) {
+          const Id v = node_of_slot_[slot];
+          if (v == side.a || v == side.b) return;
+          const Vec q = t * (point(v) - m);
+          nearby.push_back(q);
+          const double along = q.dot(n);
+          if (along <= 0) return;  // not on the domain side
+          // Step 4(a): front nodes inside the circle (P1, delta1); ordered by the
+          // centre of the circle through A, B and the node, on the line M-P1.
+          if (!wide && (q - p1).norm() >= delta1) return;
+          const double centre = (q.squaredNorm() - 0.25 * length * length) / (2 * along);
+          double order = centre;
+          if (wide) {
+            // Recovery: any node on the left, the best-shaped triangle first.
+            const double la = (q - a).norm(), lb = (q - b).norm();
+            order = -std::min({la, lb, length}) / std::max({la, lb, length});
+          }
+          candidates.push_back({order, v, q});
+        });
     std::stable_sort(candidates.begin(), candidates.end(),
                      [](const Candidate& x, const Candidate& y) { return x.order < y.order; });
     // Step 4(b): new points P1..P5 along the height, after the nodes.
@@ -283,10 +346,12 @@ class Generator {
       if (crowded) continue;
       // Step 6: back to physical space with T^-1.
       const Vec pc = m + t_inv * cand.normalized;
-      if (near_front(s, pc, m, t, spacing)) continue;
+      if (near_front(s, pc, m, t, t_inv_norm, spacing)) continue;
       if (consistent(s, pc, no_id)) {
         const Id c = mesh_.add_vertex(pc);
         degree_.push_back(0);
+        slot_of_node_.push_back(no_id);
+        first_out_.push_back(no_id);
         ++stats_.new_node_chosen;
         accept(s, c);
         return true;
@@ -314,13 +379,25 @@ class Generator {
   const Aft2Options& options_;
   Mesh2 mesh_;
   std::vector<Side> sides_;
-  std::unordered_map<std::uint64_t, Id> directed_;
+  std::vector<Id> first_out_;  // per node: the first front side leaving it
   std::vector<int> degree_;
-  AlternatingDigitalTree<2> nodes_;  // front nodes (17.4.4)
-  BoxTree<2> side_index_;            // front sides (17.4.4)
-  std::priority_queue<std::pair<double, Id>, std::vector<std::pair<double, Id>>, std::greater<>>
-      heap_;
-  std::vector<Id> stalled_;
+  // Front nodes and front sides, for the searches of steps 2 and 5. Departure: a bucket grid
+  // instead of the chapter's ADT (17.4.4): bench/README.md measures the ADT 5-11x slower on
+  // the front's churn in 2D. The grid's buckets are the median initial side; a strongly graded
+  // field makes it scan more buckets or longer ones, never miss a side.
+  BucketGrid<2> nodes_;
+  BucketGrid<2> side_index_;
+  struct Candidate {
+    double order;  // circle centre along the height: the smallest first
+    Id node;       // no_id: a new point
+    Vec normalized;
+  };
+  std::vector<Candidate> candidates_;  // step buffers, reused
+  std::vector<Vec> nearby_;
+  std::vector<Id> free_sides_;
+  std::uint32_t queued_ = 0;                                  // heap entries made so far
+  std::vector<Id> slot_of_node_, node_of_slot_, free_slots_;  // front nodes in the grid
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap_;
   Aft2Stats stats_;
   Id hint_ = no_id;
 };

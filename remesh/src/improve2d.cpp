@@ -1,3 +1,4 @@
+// Quality enhancement of triangle meshes (17.3.12): diagonal swapping and spring smoothing.
 #include <aftmesh/core/predicates.hpp>
 #include <aftmesh/core/simplex.hpp>
 #include <aftmesh/core/topology.hpp>
@@ -5,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <tuple>
 #include <vector>
 
 namespace aftmesh {
@@ -12,39 +15,38 @@ namespace {
 
 using Vec = Vector<2>;
 
-// A monotone stand-in for the smallest angle of triangle pqr mapped by t: minus the largest
-// cosine of its angles (cosine decreases on [0, pi]), so larger is better and no atan2 is spent.
-double min_angle(const Matrix<2>& t, const Vec& p, const Vec& q, const Vec& r) {
-  const Vec a = t * p, b = t * q, c = t * r;
-  const Vec pts[3] = {a, b, c};
-  double worst = -1;
-  for (int i = 0; i < 3; ++i) {
-    const Vec u = pts[(i + 1) % 3] - pts[i], v = pts[(i + 2) % 3] - pts[i];
-    const double norms = std::sqrt(u.squaredNorm() * v.squaredNorm());
-    worst = std::max(worst, norms > 0 ? u.dot(v) / norms : 1.0);
-  }
-  return -worst;
-}
-
 bool positive(const Mesh2& m, Id a, Id b, Id c) {
   return predicates::orient2d(m.point_data(a), m.point_data(b), m.point_data(c)) > 0;
 }
 
-std::vector<bool> boundary_vertices(const Mesh2& m) {
+// Vertices that never move: those of listed boundary facets and of sides with one cell.
+std::vector<bool> fixed_vertices(const Mesh2& m, const std::vector<Id>& n) {
   std::vector<bool> fixed(m.num_verts(), false);
   for (Id v : m.facet2vert) fixed[v] = true;
-  // Sides in one cell only are boundary too, listed or not.
-  for (const auto& f : boundary_facets(m)) fixed[f[0]] = fixed[f[1]] = true;
+  for (Id c = 0; c < m.num_cells(); ++c)
+    for (int i = 0; i < 3; ++i)
+      if (n[3 * c + i] == no_id)
+        fixed[m.cell2vert[3 * c + (i + 1) % 3]] = fixed[m.cell2vert[3 * c + (i + 2) % 3]] = true;
   return fixed;
 }
 
-}  // namespace
+// Is d strictly inside the circle through a, b, c (counter-clockwise)? Scaled so that the
+// threshold is relative: cocircular points (a square's diagonals) never swap back and forth.
+bool in_circle(const Vec& a, const Vec& b, const Vec& c, const Vec& d) {
+  const Vec ad = a - d, bd = b - d, cd = c - d;
+  const double det = ad.squaredNorm() * (bd.x() * cd.y() - bd.y() * cd.x()) -
+                     bd.squaredNorm() * (ad.x() * cd.y() - ad.y() * cd.x()) +
+                     cd.squaredNorm() * (ad.x() * bd.y() - ad.y() * bd.x());
+  const double scale = ad.squaredNorm() * bd.norm() * cd.norm() +
+                       bd.squaredNorm() * ad.norm() * cd.norm() +
+                       cd.squaredNorm() * ad.norm() * bd.norm();
+  return det > 1e-10 * scale;
+}
 
-std::size_t swap_diagonals(Mesh2& m, const SizeField<2>& field, int max_passes) {
-  std::size_t swaps = 0;
-  Id hint = no_id;
-  // Neighbours built once and kept up to date across swaps.
-  std::vector<Id> n = cell_neighbours(m);
+// Swapping with the neighbours kept up to date. Each interior side is looked at, and the
+// sides around a swap are looked at again (a stack instead of passes over all sides).
+std::size_t swap_with(Mesh2& m, const SizeField<2>& field, std::vector<Id>& n,
+                      std::size_t max_swaps) {
   auto across = [&](Id cell, Id opposite) -> Id& {  // the neighbour opposite a vertex
     for (int k = 0; k < 2; ++k)
       if (m.cell2vert[3 * cell + k] == opposite) return n[3 * cell + k];
@@ -55,72 +57,83 @@ std::size_t swap_diagonals(Mesh2& m, const SizeField<2>& field, int max_passes) 
     for (int k = 0; k < 3; ++k)
       if (n[3 * cell + k] == from) n[3 * cell + k] = to;
   };
-  for (int pass = 0; pass < max_passes; ++pass) {
-    std::size_t this_pass = 0;
-    for (Id c = 0; c < m.num_cells(); ++c) {
-      for (int i = 0; i < 3; ++i) {
-        const Id d = n[3 * c + i];
-        if (d == no_id) continue;
-        // c = (C, A, B) with the shared side AB opposite C (simplex.hpp: edge i = (v_i+1, v_i+2)).
-        const Id vc = m.cell2vert[3 * c + i];
-        const Id va = m.cell2vert[3 * c + (i + 1) % 3], vb = m.cell2vert[3 * c + (i + 2) % 3];
-        Id vd = no_id;
-        for (int k = 0; k < 3; ++k) {
-          const Id w = m.cell2vert[3 * d + k];
-          if (w != va && w != vb) vd = w;
-        }
-        // New pair: (C, A, D) and (C, D, B), both must be positively oriented (convexity).
-        if (!positive(m, vc, va, vd) || !positive(m, vc, vd, vb)) continue;
-        if (m.marker_of_cell(c) != m.marker_of_cell(d)) continue;  // not across regions
-        const Vec mid = 0.5 * (m.point(va) + m.point(vb));
-        const Matrix<2> t = field.transformation(mid, &hint);
-        const double before = std::min(min_angle(t, m.point(vc), m.point(va), m.point(vb)),
-                                       min_angle(t, m.point(vd), m.point(vb), m.point(va)));
-        const double after = std::min(min_angle(t, m.point(vc), m.point(va), m.point(vd)),
-                                      min_angle(t, m.point(vc), m.point(vd), m.point(vb)));
-        if (after <= before + 1e-12) continue;  // strict improvement: no cycling
-        // Outer neighbours: of c across BC and CA, of d across AD and DB.
-        const Id n_bc = across(c, va), n_ca = across(c, vb);
-        const Id n_db = across(d, va), n_ad = across(d, vb);
-        m.cell2vert[3 * c + 0] = vc, m.cell2vert[3 * c + 1] = va, m.cell2vert[3 * c + 2] = vd;
-        m.cell2vert[3 * d + 0] = vc, m.cell2vert[3 * d + 1] = vd, m.cell2vert[3 * d + 2] = vb;
-        // c = (C, A, D): opposite C is AD, opposite A is DC (d), opposite D is CA.
-        n[3 * c + 0] = n_ad, n[3 * c + 1] = d, n[3 * c + 2] = n_ca;
-        // d = (C, D, B): opposite C is DB, opposite D is BC, opposite B is CD (c).
-        n[3 * d + 0] = n_db, n[3 * d + 1] = n_bc, n[3 * d + 2] = c;
-        repoint(n_ad, d, c);
-        repoint(n_bc, c, d);
-        ++this_pass;
-        break;  // c changed: its sides are looked at again in the next pass
-      }
+  // Sides as (cell, local side) with cell < neighbour, so each is on the stack once at first.
+  std::vector<std::pair<Id, int>> stack;
+  stack.reserve(std::size_t(m.num_cells()) * 3 / 2);
+  for (Id c = m.num_cells(); c-- > 0;)
+    for (int i = 3; i-- > 0;)
+      if (n[3 * c + i] != no_id && c < n[3 * c + i]) stack.push_back({c, i});
+  Id hint = no_id;
+  std::size_t swaps = 0;
+  while (!stack.empty() && swaps < max_swaps) {
+    const auto [c, i] = stack.back();
+    stack.pop_back();
+    const Id d = n[3 * c + i];
+    if (d == no_id) continue;
+    // c = (C, A, B) with the shared side AB opposite C (simplex.hpp: edge i = (v_i+1, v_i+2)).
+    const Id vc = m.cell2vert[3 * c + i];
+    const Id va = m.cell2vert[3 * c + (i + 1) % 3], vb = m.cell2vert[3 * c + (i + 2) % 3];
+    Id vd = no_id;
+    for (int k = 0; k < 3; ++k) {
+      const Id w = m.cell2vert[3 * d + k];
+      if (w != va && w != vb) vd = w;
     }
-    swaps += this_pass;
-    if (this_pass == 0) break;
+    if (m.marker_of_cell(c) != m.marker_of_cell(d)) continue;  // not across regions
+    // The max-min angle rule of 17.3.12, with angles measured in the metric (T at the side's
+    // midpoint). For a convex quadrilateral the diagonal that maximizes the smallest of the six
+    // angles is the Delaunay one (Lawson): swap when D lies inside the circle through C, A, B,
+    // all mapped by T. One determinant instead of twelve angles.
+    const Matrix<2> t = field.transformation(0.5 * (m.point(va) + m.point(vb)), &hint);
+    if (!in_circle(t * m.point(vc), t * m.point(va), t * m.point(vb), t * m.point(vd))) continue;
+    // New pair: (C, A, D) and (C, D, B), both positively oriented (the quadrilateral convex).
+    if (!positive(m, vc, va, vd) || !positive(m, vc, vd, vb)) continue;
+    // Outer neighbours: of c across BC and CA, of d across AD and DB.
+    const Id n_bc = across(c, va), n_ca = across(c, vb);
+    const Id n_db = across(d, va), n_ad = across(d, vb);
+    m.cell2vert[3 * c + 0] = vc, m.cell2vert[3 * c + 1] = va, m.cell2vert[3 * c + 2] = vd;
+    m.cell2vert[3 * d + 0] = vc, m.cell2vert[3 * d + 1] = vd, m.cell2vert[3 * d + 2] = vb;
+    // c = (C, A, D): opposite C is AD, opposite A is DC (d), opposite D is CA.
+    n[3 * c + 0] = n_ad, n[3 * c + 1] = d, n[3 * c + 2] = n_ca;
+    // d = (C, D, B): opposite C is DB, opposite D is BC, opposite B is CD (c).
+    n[3 * d + 0] = n_db, n[3 * d + 1] = n_bc, n[3 * d + 2] = c;
+    repoint(n_ad, d, c);
+    repoint(n_bc, c, d);
+    ++swaps;
+    // The four sides of the quadrilateral may now want a swap.
+    stack.push_back({c, 0});
+    stack.push_back({c, 2});
+    stack.push_back({d, 0});
+    stack.push_back({d, 1});
   }
   return swaps;
 }
 
-std::size_t smooth(Mesh2& m, int iterations) {
-  const std::vector<bool> fixed = boundary_vertices(m);
-  // vert2cell and vert2vert as CSR, built once: smoothing does not change the topology.
+// vert2cell as CSR; smoothing does not change the topology.
+struct VertexCells {
+  std::vector<Id> offsets, cells;
+  explicit VertexCells(const Mesh2& m) : offsets(std::size_t(m.num_verts()) + 1, 0) {
+    for (Id v : m.cell2vert) ++offsets[v + 1];
+    for (std::size_t v = 0; v + 1 < offsets.size(); ++v) offsets[v + 1] += offsets[v];
+    cells.resize(offsets.back());
+    std::vector<Id> fill(offsets.begin(), offsets.end() - 1);
+    for (Id c = 0; c < m.num_cells(); ++c)
+      for (int k = 0; k < 3; ++k) cells[fill[m.cell2vert[3 * c + k]]++] = c;
+  }
+};
+
+std::size_t smooth_with(Mesh2& m, const std::vector<bool>& fixed, int iterations) {
+  const VertexCells vc(m);
   const Id nv = m.num_verts();
-  std::vector<Id> offsets(nv + 1, 0);
-  for (Id v : m.cell2vert) ++offsets[v + 1];
-  for (Id v = 0; v < nv; ++v) offsets[v + 1] += offsets[v];
-  std::vector<Id> vert2cell(offsets.back());
-  std::vector<Id> fill(offsets.begin(), offsets.end() - 1);
-  for (Id c = 0; c < m.num_cells(); ++c)
-    for (int k = 0; k < 3; ++k) vert2cell[fill[m.cell2vert[3 * c + k]]++] = c;
   std::size_t moves = 0;
   for (int it = 0; it < iterations; ++it) {
     for (Id v = 0; v < nv; ++v) {
-      if (fixed[v] || offsets[v] == offsets[v + 1]) continue;
+      if (fixed[v] || vc.offsets[v] == vc.offsets[v + 1]) continue;
       // The centroid of the neighbours (each neighbour counted once per incident cell side:
       // for a triangle fan every neighbour appears twice, so the weights are equal).
       Vec sum = Vec::Zero();
       int count = 0;
-      for (Id j = offsets[v]; j < offsets[v + 1]; ++j) {
-        const Id c = vert2cell[j];
+      for (Id j = vc.offsets[v]; j < vc.offsets[v + 1]; ++j) {
+        const Id c = vc.cells[j];
         for (int k = 0; k < 3; ++k) {
           const Id w = m.cell2vert[3 * c + k];
           if (w != v) {
@@ -132,8 +145,8 @@ std::size_t smooth(Mesh2& m, int iterations) {
       const Vec old = m.point(v);
       m.point(v) = sum / count;
       bool ok = true;
-      for (Id j = offsets[v]; j < offsets[v + 1] && ok; ++j) {
-        const Id c = vert2cell[j];
+      for (Id j = vc.offsets[v]; j < vc.offsets[v + 1] && ok; ++j) {
+        const Id c = vc.cells[j];
         ok = positive(m, m.cell2vert[3 * c], m.cell2vert[3 * c + 1], m.cell2vert[3 * c + 2]);
       }
       if (!ok) {
@@ -146,14 +159,272 @@ std::size_t smooth(Mesh2& m, int iterations) {
   return moves;
 }
 
-ImproveStats improve_mesh_2d(Mesh2& m, const SizeField<2>& field) {
-  // 17.3.12: diagonal swapping, then spring smoothing, three rounds, then swapping once more.
-  ImproveStats stats;
-  for (int round = 0; round < 3; ++round) {
-    stats.swaps += swap_diagonals(m, field);
-    stats.moves += smooth(m, 3);
+// The length of side a-b in the metric: |T (b - a)| with T at its midpoint.
+double metric_length(const SizeField<2>& field, const Vec& a, const Vec& b, Id* hint) {
+  return (field.transformation(0.5 * (a + b), hint) * (b - a)).norm();
+}
+
+// Mean ratio of a triangle in physical space (1: equilateral), for the collapse guard.
+double mean_ratio(const Vec& a, const Vec& b, const Vec& c) {
+  const double area = 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+  const double sum = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
+  return sum > 0 ? 4 * std::sqrt(3.0) * area / sum : 0;
+}
+
+// Swaps towards regular valences: an interior side AB (triangles ABC, BAD) becomes CD when
+// that lowers the sum of (triangles at a vertex - ideal)^2 over A, B, C, D, the quadrilateral
+// is convex and neither new triangle has a mean ratio in the metric below 0.5. Ideal: 6 at an
+// interior vertex, the boundary angle over 60 degrees at a boundary one. Returns the swaps.
+std::size_t valence_swaps(Mesh2& m, const SizeField<2>& field, std::vector<Id>& n,
+                          const std::vector<bool>& fixed) {
+  const Id nv = m.num_verts();
+  std::vector<int> count(nv, 0);
+  std::vector<double> angle(nv, 0);
+  for (Id c = 0; c < m.num_cells(); ++c)
+    for (int i = 0; i < 3; ++i) {
+      const Id v = m.cell2vert[3 * c + i];
+      ++count[v];
+      if (fixed[v]) {
+        const Vec u = m.point(m.cell2vert[3 * c + (i + 1) % 3]) - m.point(v);
+        const Vec w = m.point(m.cell2vert[3 * c + (i + 2) % 3]) - m.point(v);
+        angle[v] += std::atan2(u.x() * w.y() - u.y() * w.x(), u.dot(w));
+      }
+    }
+  std::vector<int> ideal(nv, 6);
+  for (Id v = 0; v < nv; ++v)
+    if (fixed[v]) ideal[v] = std::max(1, int(std::lround(angle[v] / (std::numbers::pi / 3))));
+  auto dev = [&](Id v, int change) {
+    const int d = count[v] + change - ideal[v];
+    return d * d;
+  };
+  auto across = [&](Id cell, Id opposite) -> Id& {
+    for (int k = 0; k < 2; ++k)
+      if (m.cell2vert[3 * cell + k] == opposite) return n[3 * cell + k];
+    return n[3 * cell + 2];
+  };
+  auto repoint = [&](Id cell, Id from, Id to) {
+    if (cell == no_id) return;
+    for (int k = 0; k < 3; ++k)
+      if (n[3 * cell + k] == from) n[3 * cell + k] = to;
+  };
+  Id hint = no_id;
+  std::size_t swaps = 0;
+  for (Id c = 0; c < m.num_cells(); ++c)
+    for (int i = 0; i < 3; ++i) {
+      const Id d = n[3 * c + i];
+      if (d == no_id || m.marker_of_cell(c) != m.marker_of_cell(d)) continue;
+      const Id vc = m.cell2vert[3 * c + i];
+      const Id va = m.cell2vert[3 * c + (i + 1) % 3], vb = m.cell2vert[3 * c + (i + 2) % 3];
+      Id vd = no_id;
+      for (int k = 0; k < 3; ++k) {
+        const Id w = m.cell2vert[3 * d + k];
+        if (w != va && w != vb) vd = w;
+      }
+      const int before = dev(va, 0) + dev(vb, 0) + dev(vc, 0) + dev(vd, 0);
+      const int after = dev(va, -1) + dev(vb, -1) + dev(vc, 1) + dev(vd, 1);
+      if (after >= before) continue;
+      if (!positive(m, vc, va, vd) || !positive(m, vc, vd, vb)) continue;
+      const Matrix<2> t = field.transformation(0.5 * (m.point(va) + m.point(vb)), &hint);
+      if (mean_ratio(t * m.point(vc), t * m.point(va), t * m.point(vd)) < 0.5 ||
+          mean_ratio(t * m.point(vc), t * m.point(vd), t * m.point(vb)) < 0.5)
+        continue;
+      const Id n_bc = across(c, va), n_ca = across(c, vb);
+      const Id n_db = across(d, va), n_ad = across(d, vb);
+      m.cell2vert[3 * c + 0] = vc, m.cell2vert[3 * c + 1] = va, m.cell2vert[3 * c + 2] = vd;
+      m.cell2vert[3 * d + 0] = vc, m.cell2vert[3 * d + 1] = vd, m.cell2vert[3 * d + 2] = vb;
+      n[3 * c + 0] = n_ad, n[3 * c + 1] = d, n[3 * c + 2] = n_ca;
+      n[3 * d + 0] = n_db, n[3 * d + 1] = n_bc, n[3 * d + 2] = c;
+      repoint(n_ad, d, c);
+      repoint(n_bc, c, d);
+      --count[va], --count[vb], ++count[vc], ++count[vd];
+      ++swaps;
+      break;
+    }
+  return swaps;
+}
+
+// One pass of splitting: interior sides longer than `limit` in the metric, longest first, at
+// their midpoints; a cell takes part in one split per pass. Returns the splits.
+std::size_t split_pass(Mesh2& m, const SizeField<2>& field, double limit) {
+  const std::vector<Id> n = cell_neighbours(m);
+  Id hint = no_id;
+  std::vector<std::tuple<double, Id, int>> longest;
+  for (Id c = 0; c < m.num_cells(); ++c)
+    for (int i = 0; i < 3; ++i) {
+      const Id d = n[3 * c + i];
+      if (d == no_id || d < c || m.marker_of_cell(c) != m.marker_of_cell(d)) continue;
+      const double l = metric_length(field, m.point(m.cell2vert[3 * c + (i + 1) % 3]),
+                                     m.point(m.cell2vert[3 * c + (i + 2) % 3]), &hint);
+      if (l > limit) longest.emplace_back(-l, c, i);
+    }
+  std::sort(longest.begin(), longest.end());
+  std::vector<bool> locked(m.num_cells(), false);
+  std::size_t splits = 0;
+  for (const auto& [minus_length, c, i] : longest) {
+    const Id d = n[3 * c + i];
+    if (locked[c] || locked[d]) continue;
+    locked[c] = locked[d] = true;
+    // c = (C, A, B), d holds B, A and D. New point P on AB: c -> (C, A, P) + (C, P, B),
+    // d -> (D, B, P) + (D, P, A). Halves of positive triangles: positive.
+    const Id vc = m.cell2vert[3 * c + i];
+    const Id va = m.cell2vert[3 * c + (i + 1) % 3], vb = m.cell2vert[3 * c + (i + 2) % 3];
+    Id vd = no_id;
+    for (int k = 0; k < 3; ++k) {
+      const Id w = m.cell2vert[3 * d + k];
+      if (w != va && w != vb) vd = w;
+    }
+    const Id p = m.add_vertex(0.5 * (m.point(va) + m.point(vb)));
+    const int marker = m.marker_of_cell(c);
+    m.cell2vert[3 * c + 0] = vc, m.cell2vert[3 * c + 1] = va, m.cell2vert[3 * c + 2] = p;
+    m.cell2vert[3 * d + 0] = vd, m.cell2vert[3 * d + 1] = vb, m.cell2vert[3 * d + 2] = p;
+    m.add_cell({vc, p, vb}, marker);
+    m.add_cell({vd, p, va}, marker);
+    ++splits;
   }
-  stats.swaps += swap_diagonals(m, field);
+  return splits;
+}
+
+// One pass of collapsing: sides shorter than `limit` in the metric, shortest first; an interior
+// end point is merged into the other end when every triangle left stays positive, no new side
+// is longer than `longest` and no triangle worse than mean ratio 0.3 appears. A vertex takes
+// part in one collapse per pass. Returns the collapses.
+std::size_t collapse_pass(Mesh2& m, const SizeField<2>& field, double limit, double longest) {
+  const std::vector<bool> fixed = fixed_vertices(m, cell_neighbours(m));
+  const VertexCells vc(m);
+  Id hint = no_id;
+  std::vector<std::tuple<double, Id, Id>> shortest;
+  for (Id c = 0; c < m.num_cells(); ++c)
+    for (int i = 0; i < 3; ++i) {
+      const Id a = m.cell2vert[3 * c + i], b = m.cell2vert[3 * c + (i + 1) % 3];
+      if (a > b || (fixed[a] && fixed[b])) continue;  // each interior side once
+      const double l = metric_length(field, m.point(a), m.point(b), &hint);
+      if (l < limit) shortest.emplace_back(l, a, b);
+    }
+  std::sort(shortest.begin(), shortest.end());
+  std::vector<bool> locked(m.num_verts(), false), dead(m.num_cells(), false);
+  std::vector<Id> ring_r, ring_k;
+  auto ring = [&](Id v, std::vector<Id>& out) {
+    out.clear();
+    for (Id j = vc.offsets[v]; j < vc.offsets[v + 1]; ++j)
+      for (int k = 0; k < 3; ++k) out.push_back(m.cell2vert[3 * vc.cells[j] + k]);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  };
+  std::size_t collapses = 0;
+  for (const auto& [length, a, b] : shortest) {
+    const Id r = fixed[a] ? b : a, k = fixed[a] ? a : b;  // r goes, k stays
+    ring(r, ring_r);
+    bool free = true;
+    for (Id w : ring_r) free = free && !locked[w];
+    if (!free) continue;
+    // Link condition: r and k share exactly the two vertices opposite their side.
+    ring(k, ring_k);
+    std::size_t common = 0;
+    for (Id w : ring_r)
+      if (w != r && w != k && std::binary_search(ring_k.begin(), ring_k.end(), w)) ++common;
+    if (common != 2) continue;
+    bool ok = true;
+    for (Id j = vc.offsets[r]; j < vc.offsets[r + 1] && ok; ++j) {
+      std::array<Id, 3> t{m.cell2vert[3 * vc.cells[j]], m.cell2vert[3 * vc.cells[j] + 1],
+                          m.cell2vert[3 * vc.cells[j] + 2]};
+      if (t[0] == k || t[1] == k || t[2] == k) continue;  // removed with the side
+      for (Id& w : t)
+        if (w == r) w = k;
+      ok = positive(m, t[0], t[1], t[2]) &&
+           mean_ratio(m.point(t[0]), m.point(t[1]), m.point(t[2])) > 0.3;
+      for (int q = 0; q < 3 && ok; ++q)
+        if (t[q] != k) ok = metric_length(field, m.point(k), m.point(t[q]), &hint) < longest;
+    }
+    if (!ok) continue;
+    for (Id j = vc.offsets[r]; j < vc.offsets[r + 1]; ++j) {
+      const Id c = vc.cells[j];
+      bool has_k = false;
+      for (int q = 0; q < 3; ++q) has_k = has_k || m.cell2vert[3 * c + q] == k;
+      if (has_k) {
+        dead[c] = true;
+      } else {
+        for (int q = 0; q < 3; ++q)
+          if (m.cell2vert[3 * c + q] == r) m.cell2vert[3 * c + q] = k;
+      }
+    }
+    for (Id w : ring_r) locked[w] = true;
+    ++collapses;
+  }
+  if (collapses == 0) return 0;
+  // Compact: drop dead cells and the vertices no cell uses any more.
+  Mesh2 out;
+  std::vector<Id> renumber(m.num_verts(), no_id);
+  std::vector<bool> used(m.num_verts(), false);
+  for (Id c = 0; c < m.num_cells(); ++c)
+    if (!dead[c])
+      for (int q = 0; q < 3; ++q) used[m.cell2vert[3 * c + q]] = true;
+  for (Id v : m.facet2vert) used[v] = true;
+  for (Id v = 0; v < m.num_verts(); ++v)
+    if (used[v]) renumber[v] = out.add_vertex(m.point(v));
+  for (Id c = 0; c < m.num_cells(); ++c)
+    if (!dead[c])
+      out.add_cell({renumber[m.cell2vert[3 * c]], renumber[m.cell2vert[3 * c + 1]],
+                    renumber[m.cell2vert[3 * c + 2]]},
+                   m.marker_of_cell(c));
+  for (Id f = 0; f < m.num_facets(); ++f)
+    out.add_facet({renumber[m.facet2vert[2 * f]], renumber[m.facet2vert[2 * f + 1]]},
+                  m.facet_marker[f]);
+  m = std::move(out);
+  return collapses;
+}
+
+}  // namespace
+
+std::size_t swap_diagonals(Mesh2& m, const SizeField<2>& field, int max_passes) {
+  std::vector<Id> n = cell_neighbours(m);
+  return swap_with(m, field, n, std::size_t(std::max(max_passes, 1)) * m.num_cells());
+}
+
+std::size_t smooth(Mesh2& m, int iterations) {
+  return smooth_with(m, fixed_vertices(m, cell_neighbours(m)), iterations);
+}
+
+ImproveStats improve_mesh_2d(Mesh2& m, const SizeField<2>& field) {
+  // 17.3.12: diagonal swapping, then spring smoothing, in rounds, then swapping once more.
+  ImproveStats stats;
+  auto improve = [&] {
+    // The neighbours and the fixed vertices are found once: neither operation changes them.
+    std::vector<Id> n = cell_neighbours(m);
+    const std::vector<bool> fixed = fixed_vertices(m, n);
+    const std::size_t max_swaps = 8 * std::size_t(m.num_cells());
+    for (int round = 0; round < 3; ++round) {
+      // Departure: swaps towards regular valences first (the max-min angle rule alone leaves
+      // the vertices of 4 and 8 triangles that the fronts make where they meet).
+      stats.swaps += valence_swaps(m, field, n, fixed);
+      stats.swaps += swap_with(m, field, n, max_swaps);
+      stats.moves += smooth_with(m, fixed, 3);
+    }
+    stats.swaps += swap_with(m, field, n, max_swaps);
+  };
+  improve();
+  // Departure from 17.3.12: sides still far outside [1/sqrt2, sqrt2] in the metric after
+  // that are split or collapsed, and the rounds run again. Where fronts meet, the generator
+  // joins nodes up to twice the spacing apart, and no swapping or smoothing brings such a side
+  // into the band. Splitting starts at 1.5, not sqrt2: the halves of a side just over sqrt2
+  // would fall out of the band at the other end (measured on the square: 98.4% of the sides
+  // in the band splitting at sqrt2, 99.2% at 1.5).
+  {
+    std::size_t changes = 0;
+    const double lo = std::sqrt(0.5), hi = 1.5;
+    for (int pass = 0; pass < 4; ++pass) {
+      const std::size_t c = collapse_pass(m, field, lo, std::sqrt(2.0));
+      changes += c;
+      stats.collapses += c;
+      if (c == 0) break;
+    }
+    for (int pass = 0; pass < 4; ++pass) {
+      const std::size_t c = split_pass(m, field, hi);
+      changes += c;
+      stats.splits += c;
+      if (c == 0) break;
+    }
+    if (changes > 0) improve();
+  }
   return stats;
 }
 

@@ -10,18 +10,22 @@ namespace aftmesh {
 
 // For each interior side AB shared by ABC and ADB, replace it by CD when the quadrilateral is
 // convex and the smallest angle of the new pair is larger than that of the old pair, angles
-// measured in the metric (T at the side's midpoint). Passes over all sides until none swaps,
-// at most max_passes. Returns the number of swaps.
+// measured in the metric (T at the side's midpoint). The sides around a swap are looked at
+// again until none swaps, at most max_passes times the number of cells swaps in all. Returns
+// the number of swaps.
 std::size_t swap_diagonals(Mesh2& mesh, const SizeField<2>& field, int max_passes = 8);
 
 // Spring smoothing: each interior vertex moves to the centroid of its neighbours, iterations
 // times; a move that would invert or flatten a triangle is not made. Returns the moves made.
 std::size_t smooth(Mesh2& mesh, int iterations = 4);
 
-// The quality enhancement the generators apply after advance_front_2d: rounds of swapping and
-// smoothing, then a last swap.
+// The quality enhancement the generators apply after advance_front_2d (17.3.12 and beyond):
+// rounds of swaps (towards regular valences, then by the max-min angle rule in the metric) and
+// spring smoothing; then sides far outside [1/sqrt2, sqrt2] in the metric are collapsed or
+// split, and the rounds run again. The boundary never changes. Meant for generated meshes:
+// vertex and cell fields, if any, are not carried through splits and collapses.
 struct ImproveStats {
-  std::size_t swaps = 0, moves = 0;
+  std::size_t swaps = 0, moves = 0, splits = 0, collapses = 0;
 };
 ImproveStats improve_mesh_2d(Mesh2& mesh, const SizeField<2>& field);
 
