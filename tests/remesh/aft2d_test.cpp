@@ -42,10 +42,8 @@ Meshed mesh_domain(const json& spec, bool improve = true) {
   Meshed m;
   m.boundary = discretize_boundary(d, *d.spacing);
   m.result = advance_front_2d(m.boundary.front, *d.spacing);
-  if (improve && m.result.status == Aft2Result::Status::done) {
-    swap_diagonals(m.result.mesh, *d.spacing);
-    smooth(m.result.mesh, 4);
-  }
+  if (improve && m.result.status == Aft2Result::Status::done)
+    improve_mesh_2d(m.result.mesh, *d.spacing);
   return m;
 }
 
@@ -84,7 +82,7 @@ TEST(Aft2d, RandomMultiplyConnectedDomainsAreAllValid) {
   std::mt19937_64 rng(2026);
   std::uniform_real_distribution<double> u(0, 1);
   int runs = 0;
-  for (int t = 0; t < 120; ++t) {
+  for (int t = 0; t < 500; ++t) {
     json loops = json::array();
     loops.push_back(polygon_loop(star(rng, {0, 0}, 10, 5 + int(rng() % 20), true), 1));
     const int holes = int(rng() % 4);
@@ -121,7 +119,48 @@ TEST(Aft2d, RandomMultiplyConnectedDomainsAreAllValid) {
     expect_valid(m, "domain " + std::to_string(t) + " (field kind " + std::to_string(kind) + ")");
     ++runs;
   }
-  EXPECT_EQ(runs, 120);
+  EXPECT_EQ(runs, 500);
+}
+
+// A 4-degree corner: the front there has no consistent candidate for a while, and the side
+// given up is closed by its neighbour's triangle. It once reported a stall with an empty front.
+TEST(Aft2d, SharpCornerMeshes) {
+  const json spec = {{"loops", {polygon_loop({{0, 0}, {1, 0}, {0.3, 0.05}}, 1)}}, {"spacing", 0.1}};
+  const Meshed m = mesh_domain(spec);
+  expect_valid(m, "4-degree corner");
+}
+
+// The figures of issue #4 measured in the metric: the square at H = 0.01, and a constant
+// 10:1 field at 30 degrees. Measured when written: isotropic 99.2% of the sides in
+// [1/sqrt2, sqrt2], mean radius ratio 0.985, min angle 27.2; anisotropic 96.3%, 0.954 and
+// 12.5 degrees. In that metric the square is a parallelogram with corners of 13.1 degrees, so
+// no mesh of it has a larger minimum angle; the floors below are what holds now, the issue's
+// 99% included for the isotropic square.
+TEST(Aft2d, SquareQualityInTheMetric) {
+  const double a = M_PI / 6;
+  struct Case {
+    json spacing;
+    double in_band, radius_ratio, min_angle;
+  };
+  const Case cases[] = {
+      {0.01, 0.99, 0.98, 25.0},
+      {{{"constant",
+         {{"directions", {{std::cos(a), std::sin(a)}, {-std::sin(a), std::cos(a)}}},
+          {"spacings", {0.1, 0.01}}}}},
+       0.95,
+       0.94,
+       11.0}};
+  for (const Case& c : cases) {
+    const json spec = {{"loops", {polygon_loop({{0, 0}, {1, 0}, {1, 1}, {0, 1}}, 1)}},
+                       {"spacing", c.spacing}};
+    const Domain2 d = domain_from_json(spec, "test.json");
+    const Meshed m = mesh_domain(spec);
+    expect_valid(m, c.spacing.dump());
+    const QualityReport q = quality_report(m.result.mesh, *d.spacing);
+    EXPECT_GE(q.side_lengths.in_band_fraction(), c.in_band) << c.spacing.dump();
+    EXPECT_GT(q.radius_ratio.mean, c.radius_ratio) << c.spacing.dump();
+    EXPECT_GT(q.angles.min, c.min_angle) << c.spacing.dump();
+  }
 }
 
 TEST(Aft2d, ConstantAnisotropyGivesStretchedTriangles) {
