@@ -1,5 +1,7 @@
 #include <aftmesh/core/error.hpp>
+#include <aftmesh/solver_io/gmsh.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
+#include <aftmesh/solver_io/vtu.hpp>
 
 #include <filesystem>
 
@@ -10,25 +12,31 @@ std::string extension(const std::string& path) {
   return std::filesystem::path(path).extension().string();
 }
 
-[[noreturn]] void unsupported(const std::string& path, const char* verb) {
+[[noreturn]] void unsupported(const std::string& path, const char* verb, const char* supported) {
   const std::string ext = extension(path);
   throw InputError(path, "",
                    "cannot " + std::string(verb) + " '" +
                        (ext.empty() ? std::string("(no extension)") : ext) +
-                       "' files (supported: .mesh)");
+                       "' files (supported: " + supported + ")");
 }
 
 }  // namespace
 
 AnyMesh read_mesh(const std::string& path) {
-  if (extension(path) == ".mesh") return read_medit(path);
-  unsupported(path, "read");
+  const std::string ext = extension(path);
+  if (ext == ".mesh") return read_medit(path);
+  if (ext == ".msh") return read_gmsh(path);
+  if (ext == ".vtu") throw InputError(path, "", "reading .vtu is not supported");
+  unsupported(path, "read", ".mesh, .msh");
 }
 
 template <int Dim>
 void write_mesh(const std::string& path, const SimplexMesh<Dim>& mesh) {
-  if (extension(path) == ".mesh") return write_medit(path, mesh);
-  unsupported(path, "write");
+  const std::string ext = extension(path);
+  if (ext == ".mesh") return write_medit(path, mesh);
+  if (ext == ".msh") return write_gmsh(path, mesh);
+  if (ext == ".vtu") return write_vtu(path, mesh);
+  unsupported(path, "write", ".mesh, .msh, .vtu");
 }
 
 template void write_mesh<2>(const std::string&, const SimplexMesh<2>&);

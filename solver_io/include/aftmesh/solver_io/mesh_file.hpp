@@ -1,13 +1,18 @@
 #pragma once
 // Reading and writing meshes by file name: the format follows the extension.
-// Supported now: .mesh (Medit). Coming with #5: .msh (Gmsh 4.1), .vtu, .h5 + .xdmf, .cgns.
+//   .mesh  Medit (read and write; medit.hpp)
+//   .msh   Gmsh: reads MSH 4.1 ASCII and binary and MSH 2.2 ASCII, writes MSH 4.1 ASCII
+//          (gmsh.hpp; write_gmsh writes binary on request)
+//   .vtu   VTK XML UnstructuredGrid: write only, cells and fields for ParaView (vtu.hpp)
+// Coming with #5: .h5 + .xdmf, .cgns.
 #include <aftmesh/solver_io/medit.hpp>
 
 #include <string>
 
 namespace aftmesh {
 
-// Throws InputError for an unknown extension or bad content.
+// Throws InputError for an unknown extension (and for .vtu, which is write only) or bad
+// content.
 AnyMesh read_mesh(const std::string& path);
 
 template <int Dim>
