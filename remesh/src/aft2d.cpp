@@ -6,6 +6,13 @@
 //  - Consistency (step 5) also rejects a triangle that holds a front node and a new point that
 //    comes closer than 0.4 (in normalized space) to a front node: with sides only, a new point
 //    could land next to a node and leave a sliver behind.
+//  - Step 4(a): the front nodes within 0.7 delta1 of P1, not delta1. In a regular row the apex
+//    of the neighbouring triangle lies exactly delta1 from P1, so round-off decided whether it
+//    was a candidate, and taking it broke the rows. Measured on the unit square at H = 0.01
+//    (after the improvement of improve2d.hpp): with delta1, 1740 interior vertices without 6
+//    triangles, smallest angle 37.6, mean radius ratio 0.984, 99.1% of the sides in
+//    [1/sqrt2, sqrt2]; with 0.7 delta1, 40.8 degrees, 0.998 and 99.98%. Below about 0.5 the
+//    recovery search starts to be needed.
 //  - A side without a consistent candidate is delayed and retried (the chapter leaves recovery
 //    unspecified); after Aft2Options::max_attempts a wider search runs (every relevant front
 //    node on the left, best angle first; more heights for new points) before giving up.
@@ -24,6 +31,9 @@ namespace {
 
 using Vec = Vector<2>;
 using Box = std::array<double, 2>;
+
+// Step 4(a): front nodes within node_radius * delta1 of P1 are candidates (see above).
+constexpr double node_radius = 0.7;
 
 // Eq. 17.3: the distance of the ideal vertex from A and B, in normalized space.
 double ideal_distance(double length) {
@@ -307,7 +317,7 @@ class Generator {
           if (along <= 0) return;  // not on the domain side
           // Step 4(a): front nodes inside the circle (P1, delta1); ordered by the
           // centre of the circle through A, B and the node, on the line M-P1.
-          if (!wide && (q - p1).norm() >= delta1) return;
+          if (!wide && (q - p1).norm() >= node_radius * delta1) return;
           const double centre = (q.squaredNorm() - 0.25 * length * length) / (2 * along);
           double order = centre;
           if (wide) {

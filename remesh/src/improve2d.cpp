@@ -245,8 +245,8 @@ std::size_t valence_swaps(Mesh2& m, const SizeField<2>& field, std::vector<Id>& 
 
 // One pass of splitting: interior sides longer than `limit` in the metric, longest first, at
 // their midpoints; a cell takes part in one split per pass. Returns the splits.
-std::size_t split_pass(Mesh2& m, const SizeField<2>& field, double limit) {
-  const std::vector<Id> n = cell_neighbours(m);
+std::size_t split_pass(Mesh2& m, const SizeField<2>& field, double limit, std::vector<Id>& n,
+                       std::vector<bool>& fixed) {
   Id hint = no_id;
   std::vector<std::tuple<double, Id, int>> longest;
   for (Id c = 0; c < m.num_cells(); ++c)
@@ -257,8 +257,18 @@ std::size_t split_pass(Mesh2& m, const SizeField<2>& field, double limit) {
                                      m.point(m.cell2vert[3 * c + (i + 2) % 3]), &hint);
       if (l > limit) longest.emplace_back(-l, c, i);
     }
+  auto across = [&](Id cell, Id opposite) -> Id {
+    for (int k = 0; k < 2; ++k)
+      if (m.cell2vert[3 * cell + k] == opposite) return n[3 * cell + k];
+    return n[3 * cell + 2];
+  };
+  auto repoint = [&](Id cell, Id from, Id to) {
+    if (cell == no_id) return;
+    for (int k = 0; k < 3; ++k)
+      if (n[3 * cell + k] == from) n[3 * cell + k] = to;
+  };
   std::sort(longest.begin(), longest.end());
-  std::vector<bool> locked(m.num_cells(), false);
+  std::vector<bool> locked(m.num_cells(), false);  // new cells are never in `longest`
   std::size_t splits = 0;
   for (const auto& [minus_length, c, i] : longest) {
     const Id d = n[3 * c + i];
@@ -274,11 +284,27 @@ std::size_t split_pass(Mesh2& m, const SizeField<2>& field, double limit) {
       if (w != va && w != vb) vd = w;
     }
     const Id p = m.add_vertex(0.5 * (m.point(va) + m.point(vb)));
+    fixed.push_back(false);
     const int marker = m.marker_of_cell(c);
+    const Id n_bc = across(c, va), n_ca = across(c, vb);  // d = (D, B, A)
+    const Id n_ad = across(d, vb), n_db = across(d, va);
     m.cell2vert[3 * c + 0] = vc, m.cell2vert[3 * c + 1] = va, m.cell2vert[3 * c + 2] = p;
     m.cell2vert[3 * d + 0] = vd, m.cell2vert[3 * d + 1] = vb, m.cell2vert[3 * d + 2] = p;
-    m.add_cell({vc, p, vb}, marker);
-    m.add_cell({vd, p, va}, marker);
+    const Id c2 = m.add_cell({vc, p, vb}, marker);
+    const Id d2 = m.add_cell({vd, p, va}, marker);
+    // Neighbours opposite each vertex, in cell order: c (C, A, P), c2 (C, P, B), d (D, B, P),
+    // d2 (D, P, A).
+    n.resize(std::size_t(m.num_cells()) * 3);
+    const Id nc[3] = {d2, c2, n_ca}, nc2[3] = {d, n_bc, c}, nd[3] = {c2, d2, n_db},
+             nd2[3] = {c, n_ad, d};
+    for (int k = 0; k < 3; ++k) {
+      n[3 * c + k] = nc[k];
+      n[3 * c2 + k] = nc2[k];
+      n[3 * d + k] = nd[k];
+      n[3 * d2 + k] = nd2[k];
+    }
+    repoint(n_bc, c, c2);
+    repoint(n_ad, d, d2);
     ++splits;
   }
   return splits;
@@ -288,9 +314,8 @@ std::size_t split_pass(Mesh2& m, const SizeField<2>& field, double limit) {
 // end point is merged into the other end when every triangle left stays positive, no new side
 // is longer than `longest` and no triangle worse than mean ratio 0.3 appears. A vertex takes
 // part in one collapse per pass. Returns the collapses.
-std::size_t collapse_pass(Mesh2& m, const SizeField<2>& field, double limit, double longest) {
-  const std::vector<bool> fixed = fixed_vertices(m, cell_neighbours(m));
-  const VertexCells vc(m);
+std::size_t collapse_pass(Mesh2& m, const SizeField<2>& field, double limit, double longest,
+                          std::vector<bool>& fixed) {
   Id hint = no_id;
   std::vector<std::tuple<double, Id, Id>> shortest;
   for (Id c = 0; c < m.num_cells(); ++c)
@@ -300,7 +325,9 @@ std::size_t collapse_pass(Mesh2& m, const SizeField<2>& field, double limit, dou
       const double l = metric_length(field, m.point(a), m.point(b), &hint);
       if (l < limit) shortest.emplace_back(l, a, b);
     }
+  if (shortest.empty()) return 0;
   std::sort(shortest.begin(), shortest.end());
+  const VertexCells vc(m);
   std::vector<bool> locked(m.num_verts(), false), dead(m.num_cells(), false);
   std::vector<Id> ring_r, ring_k;
   auto ring = [&](Id v, std::vector<Id>& out) {
@@ -359,8 +386,13 @@ std::size_t collapse_pass(Mesh2& m, const SizeField<2>& field, double limit, dou
     if (!dead[c])
       for (int q = 0; q < 3; ++q) used[m.cell2vert[3 * c + q]] = true;
   for (Id v : m.facet2vert) used[v] = true;
+  std::vector<bool> kept_fixed;
   for (Id v = 0; v < m.num_verts(); ++v)
-    if (used[v]) renumber[v] = out.add_vertex(m.point(v));
+    if (used[v]) {
+      renumber[v] = out.add_vertex(m.point(v));
+      kept_fixed.push_back(fixed[v]);
+    }
+  fixed = std::move(kept_fixed);
   for (Id c = 0; c < m.num_cells(); ++c)
     if (!dead[c])
       out.add_cell({renumber[m.cell2vert[3 * c]], renumber[m.cell2vert[3 * c + 1]],
@@ -384,15 +416,115 @@ std::size_t smooth(Mesh2& m, int iterations) {
   return smooth_with(m, fixed_vertices(m, cell_neighbours(m)), iterations);
 }
 
+// The smallest angle of triangle abc mapped by t, in radians; -1 when abc is not positive.
+double smallest_angle(const Matrix<2>& t, const Vec& pa, const Vec& pb, const Vec& pc) {
+  const Vec a = t * pa, b = t * pb, c = t * pc;
+  const double area2 = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+  if (!(area2 > 0)) return -1;
+  const Vec pts[3] = {a, b, c};
+  double best = std::numbers::pi;
+  for (int i = 0; i < 3; ++i) {
+    const Vec u = pts[(i + 1) % 3] - pts[i], v = pts[(i + 2) % 3] - pts[i];
+    best = std::min(best, std::atan2(u.x() * v.y() - u.y() * v.x(), u.dot(v)));
+  }
+  return best;
+}
+
+// Departure from 17.3.12: after the spring smoothing, each interior vertex of a triangle whose
+// smallest angle (in the metric) is below `below` moves to raise the smallest angle of the
+// triangles around it (a compass search: eight directions, the step halved when none helps).
+// Spring smoothing puts a vertex at its neighbours' centroid, which next to a vertex of 4 or 8
+// triangles leaves angles under 30 degrees that a better position avoids. A move is kept only
+// when every triangle around stays positive (exact test). Returns the vertices moved.
+std::size_t optimize_worst(Mesh2& m, const SizeField<2>& field, const std::vector<bool>& fixed,
+                           double below, int sweeps) {
+  const VertexCells vc(m);
+  Id hint = no_id;
+  std::vector<Matrix<2>> t(m.num_cells());
+  std::vector<bool> bad(m.num_verts(), false);
+  // T at each cell's centroid, once: the moves are small.
+  for (Id c = 0; c < m.num_cells(); ++c) {
+    const Id* v = &m.cell2vert[3 * c];
+    t[c] = field.transformation((m.point(v[0]) + m.point(v[1]) + m.point(v[2])) / 3, &hint);
+  }
+  const double cos_below = std::cos(below);
+  auto mark = [&] {  // the vertices of cells with an angle below `below`, by cosines
+    std::fill(bad.begin(), bad.end(), false);
+    std::size_t count = 0;
+    for (Id c = 0; c < m.num_cells(); ++c) {
+      const Id* v = &m.cell2vert[3 * c];
+      const Vec p[3] = {t[c] * m.point(v[0]), t[c] * m.point(v[1]), t[c] * m.point(v[2])};
+      bool small = false;
+      for (int i = 0; i < 3 && !small; ++i) {
+        const Vec a = p[(i + 1) % 3] - p[i], b = p[(i + 2) % 3] - p[i];
+        const double dot = a.dot(b);
+        small = dot > 0 && dot * dot > cos_below * cos_below * a.squaredNorm() * b.squaredNorm();
+      }
+      if (small)
+        for (int k = 0; k < 3; ++k)
+          if (!fixed[v[k]] && !bad[v[k]]) bad[v[k]] = true, ++count;
+    }
+    return count;
+  };
+  auto star_min = [&](Id v) {
+    double worst = std::numbers::pi;
+    for (Id j = vc.offsets[v]; j < vc.offsets[v + 1]; ++j) {
+      const Id* w = &m.cell2vert[3 * vc.cells[j]];
+      worst = std::min(worst,
+                       smallest_angle(t[vc.cells[j]], m.point(w[0]), m.point(w[1]), m.point(w[2])));
+    }
+    return worst;
+  };
+  std::size_t moved = 0;
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    if (mark() == 0) break;
+    for (Id v = 0; v < m.num_verts(); ++v) {
+      if (!bad[v]) continue;
+      const Vec start = m.point(v);
+      double length = 0;  // the mean side at v sets the first step
+      for (Id j = vc.offsets[v]; j < vc.offsets[v + 1]; ++j)
+        for (int k = 0; k < 3; ++k)
+          length += (m.point(m.cell2vert[3 * vc.cells[j] + k]) - start).norm();
+      double step = 0.1 * length / double(2 * (vc.offsets[v + 1] - vc.offsets[v]));
+      double best = star_min(v);
+      Vec at = start;
+      for (int it = 0; it < 40 && step > 1e-4 * length; ++it) {
+        bool better = false;
+        for (int d = 0; d < 8; ++d) {
+          const double a = d * std::numbers::pi / 4;
+          m.point(v) = at + step * Vec(std::cos(a), std::sin(a));
+          const double q = star_min(v);
+          if (q > best + 1e-9) {
+            best = q;
+            at = m.point(v);
+            better = true;
+          }
+        }
+        if (!better) step *= 0.5;
+      }
+      m.point(v) = at;
+      bool ok = true;
+      for (Id j = vc.offsets[v]; j < vc.offsets[v + 1] && ok; ++j) {
+        const Id* w = &m.cell2vert[3 * vc.cells[j]];
+        ok = positive(m, w[0], w[1], w[2]);
+      }
+      if (!ok) m.point(v) = start;
+      if (ok && at != start) ++moved;
+    }
+  }
+  return moved;
+}
+
 ImproveStats improve_mesh_2d(Mesh2& m, const SizeField<2>& field) {
-  // 17.3.12: diagonal swapping, then spring smoothing, in rounds, then swapping once more.
   ImproveStats stats;
-  auto improve = [&] {
-    // The neighbours and the fixed vertices are found once: neither operation changes them.
-    std::vector<Id> n = cell_neighbours(m);
-    const std::vector<bool> fixed = fixed_vertices(m, n);
+  // The neighbours, kept up to date by swaps and splits; rebuilt after collapses.
+  std::vector<Id> n = cell_neighbours(m);
+  // The vertices that never move: the boundary, which no operation below changes.
+  std::vector<bool> fixed = fixed_vertices(m, n);
+  // 17.3.12: diagonal swapping, then spring smoothing, in rounds, then swapping once more.
+  auto improve = [&](int rounds) {
     const std::size_t max_swaps = 8 * std::size_t(m.num_cells());
-    for (int round = 0; round < 3; ++round) {
+    for (int round = 0; round < rounds; ++round) {
       // Departure: swaps towards regular valences first (the max-min angle rule alone leaves
       // the vertices of 4 and 8 triangles that the fronts make where they meet).
       stats.swaps += valence_swaps(m, field, n, fixed);
@@ -401,30 +533,33 @@ ImproveStats improve_mesh_2d(Mesh2& m, const SizeField<2>& field) {
     }
     stats.swaps += swap_with(m, field, n, max_swaps);
   };
-  improve();
+  improve(2);
   // Departure from 17.3.12: sides still far outside [1/sqrt2, sqrt2] in the metric after
-  // that are split or collapsed, and the rounds run again. Where fronts meet, the generator
-  // joins nodes up to twice the spacing apart, and no swapping or smoothing brings such a side
-  // into the band. Splitting starts at 1.5, not sqrt2: the halves of a side just over sqrt2
-  // would fall out of the band at the other end (measured on the square: 98.4% of the sides
-  // in the band splitting at sqrt2, 99.2% at 1.5).
-  {
-    std::size_t changes = 0;
-    const double lo = std::sqrt(0.5), hi = 1.5;
-    for (int pass = 0; pass < 4; ++pass) {
-      const std::size_t c = collapse_pass(m, field, lo, std::sqrt(2.0));
-      changes += c;
-      stats.collapses += c;
-      if (c == 0) break;
-    }
-    for (int pass = 0; pass < 4; ++pass) {
-      const std::size_t c = split_pass(m, field, hi);
-      changes += c;
-      stats.splits += c;
-      if (c == 0) break;
-    }
-    if (changes > 0) improve();
+  // that are split or collapsed, and one round runs again. Where fronts meet, the generator
+  // may join nodes up to twice the spacing apart, and no swapping or smoothing brings such a
+  // side into the band. Splitting starts at 1.5, not sqrt2: the halves of a side just over
+  // sqrt2 would fall out of the band at the other end (measured on the square before the
+  // change of node_radius in aft2d.cpp: 98.4% of the sides in the band splitting at sqrt2,
+  // 99.2% at 1.5).
+  std::size_t changes = 0;
+  for (int pass = 0; pass < 4; ++pass) {
+    const std::size_t c = collapse_pass(m, field, std::sqrt(0.5), std::sqrt(2.0), fixed);
+    changes += c;
+    stats.collapses += c;
+    if (c == 0) break;
   }
+  if (changes > 0) n = cell_neighbours(m);
+  for (int pass = 0; pass < 4; ++pass) {
+    const std::size_t c = split_pass(m, field, 1.5, n, fixed);
+    changes += c;
+    stats.splits += c;
+    if (c == 0) break;
+  }
+  if (changes > 0) improve(1);
+  // Before node_radius (aft2d.cpp), this raised the smallest angle on the square at H = 0.01
+  // from 27.2 to 37.6 degrees, at a cost of 0.0007 in the mean radius ratio (maximizing the
+  // star's smallest mean ratio instead lowered both).
+  stats.moves += optimize_worst(m, field, fixed, 40.0 * std::numbers::pi / 180, 3);
   return stats;
 }
 
