@@ -131,11 +131,11 @@ TEST(Aft2d, SharpCornerMeshes) {
 }
 
 // The figures of issue #4 measured in the metric: the square at H = 0.01, and a constant
-// 10:1 field at 30 degrees. Measured when written: isotropic 99.2% of the sides in
-// [1/sqrt2, sqrt2], mean radius ratio 0.985, min angle 27.2; anisotropic 96.3%, 0.954 and
-// 12.5 degrees. In that metric the square is a parallelogram with corners of 13.1 degrees, so
-// no mesh of it has a larger minimum angle; the floors below are what holds now, the issue's
-// 99% included for the isotropic square.
+// 10:1 field at 30 degrees; the floors are the issue's (35 degrees, mean radius ratio 0.99,
+// 99% of the sides in [1/sqrt2, sqrt2]). Measured when written: isotropic 40.7 degrees, 0.998,
+// 99.98%; anisotropic 12.5 degrees, 0.992, 99.8%. In that metric the square is a
+// parallelogram with corners of 13.1 degrees, so no mesh of it has a larger smallest angle:
+// there the floor is 11 degrees.
 TEST(Aft2d, SquareQualityInTheMetric) {
   const double a = M_PI / 6;
   struct Case {
@@ -143,12 +143,12 @@ TEST(Aft2d, SquareQualityInTheMetric) {
     double in_band, radius_ratio, min_angle;
   };
   const Case cases[] = {
-      {0.01, 0.99, 0.98, 25.0},
+      {0.01, 0.99, 0.99, 35.0},
       {{{"constant",
          {{"directions", {{std::cos(a), std::sin(a)}, {-std::sin(a), std::cos(a)}}},
           {"spacings", {0.1, 0.01}}}}},
-       0.95,
-       0.94,
+       0.99,
+       0.99,
        11.0}};
   for (const Case& c : cases) {
     const json spec = {{"loops", {polygon_loop({{0, 0}, {1, 0}, {1, 1}, {0, 1}}, 1)}},
