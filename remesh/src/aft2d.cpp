@@ -1,8 +1,9 @@
 // The 2D advancing front generator, following the steps of 17.3.11 (numbered as in
 // ../shared/seed/NOTES.md). Departures from the chapter, each on purpose:
-//  - Relevant points: the chapter searches a circle of radius 3|AB| around M; here the radius
-//    is also at least the physical extent of the ideal triangle, which a stretched T can make
-//    larger than 3|AB|.
+//  - Relevant points: the chapter searches a circle of radius 3|AB| around M; here the circle
+//    is the image by T^-1 of the normalized disc that holds every node the later steps use
+//    (height + delta1 around M): smaller than 3|AB| when T is isotropic (1.96|AB| for a unit
+//    side, a fifth of the search time), larger when a stretched T needs it.
 //  - Consistency (step 5) also rejects a triangle that holds a front node and a new point that
 //    comes closer than 0.4 (in normalized space) to a front node: with sides only, a new point
 //    could land next to a node and leave a sliver behind.
@@ -211,28 +212,17 @@ class Generator {
     }
   }
 
-  // Is the new segment u-v free of the front, apart from shared end points?
-  bool segment_clear(Id u, const Vec& pu, Id v, const Vec& pv, Id skip) const {
-    bool clear = true;
-    side_index_.overlapping({std::min(pu.x(), pv.x()), std::min(pu.y(), pv.y())},
-                            {std::max(pu.x(), pv.x()), std::max(pu.y(), pv.y())}, [&](Id t) {
-                              if (!clear || t == skip) return;
-                              const Side& side = sides_[t];
-                              // The new segment closing a front side (its twin) is no conflict.
-                              if ((side.a == u && side.b == v) || (side.a == v && side.b == u))
-                                return;
-                              const Vec pa = point(side.a), pb = point(side.b);
-                              const auto contact = predicates::segment_segment_2d(
-                                  pu.data(), pv.data(), pa.data(), pb.data());
-                              if (contact == predicates::Contact::none) return;
-                              const bool shares =
-                                  side.a == u || side.a == v || side.b == u || side.b == v;
-                              // Sharing an end point, a touch is that point; anything more
-                              // (collinear overlap) or any contact otherwise is a conflict.
-                              if (!shares || contact == predicates::Contact::crossing)
-                                clear = false;
-                            });
-    return clear;
+  // Does the new segment u-v conflict with the front side t, apart from shared end points?
+  bool conflicts(Id u, const Vec& pu, Id v, const Vec& pv, const Side& side) const {
+    // The new segment closing a front side (its twin) is no conflict.
+    if ((side.a == u && side.b == v) || (side.a == v && side.b == u)) return false;
+    const Vec pa = point(side.a), pb = point(side.b);
+    const auto contact = predicates::segment_segment_2d(pu.data(), pv.data(), pa.data(), pb.data());
+    if (contact == predicates::Contact::none) return false;
+    const bool shares = side.a == u || side.a == v || side.b == u || side.b == v;
+    // Sharing an end point, a touch is that point; anything more (collinear overlap) or any
+    // contact otherwise is a conflict.
+    return !shares || contact == predicates::Contact::crossing;
   }
 
   // Step 5: the triangle (a, b, c) is consistent with the front.
@@ -240,19 +230,27 @@ class Generator {
     const Side& side = sides_[s];
     const Vec pa = point(side.a), pb = point(side.b);
     if (predicates::orient2d(pa.data(), pb.data(), pc.data()) <= 0) return false;
-    if (!segment_clear(side.a, pa, c, pc, s) || !segment_clear(c, pc, side.b, pb, s)) return false;
+    const std::array<double, 2> lo{std::min({pa.x(), pb.x(), pc.x()}),
+                                   std::min({pa.y(), pb.y(), pc.y()})};
+    const std::array<double, 2> hi{std::max({pa.x(), pb.x(), pc.x()}),
+                                   std::max({pa.y(), pb.y(), pc.y()})};
+    // The new sides A-C and C-B cross no front side: one search over the triangle's box.
+    bool clear = true;
+    side_index_.overlapping(lo, hi, [&](Id t) {
+      if (!clear || t == s) return;
+      clear = !conflicts(side.a, pa, c, pc, sides_[t]) && !conflicts(c, pc, side.b, pb, sides_[t]);
+    });
+    if (!clear) return false;
     // No front node inside the triangle or on its sides (other than its own vertices).
     bool empty = true;
-    nodes_.overlapping(
-        {std::min({pa.x(), pb.x(), pc.x()}), std::min({pa.y(), pb.y(), pc.y()})},
-        {std::max({pa.x(), pb.x(), pc.x()}), std::max({pa.y(), pb.y(), pc.y()})}, [&](Id slot) {
-          const Id v = node_of_slot_[slot];
-          if (!empty || v == side.a || v == side.b || v == c) return;
-          const Vec pv = point(v);
-          if (predicates::point_in_triangle(pv.data(), pa.data(), pb.data(), pc.data()) !=
-              predicates::Location::outside)
-            empty = false;
-        });
+    nodes_.overlapping(lo, hi, [&](Id slot) {
+      const Id v = node_of_slot_[slot];
+      if (!empty || v == side.a || v == side.b || v == c) return;
+      const Vec pv = point(v);
+      if (predicates::point_in_triangle(pv.data(), pa.data(), pb.data(), pc.data()) !=
+          predicates::Location::outside)
+        empty = false;
+    });
     return empty;
   }
 
@@ -299,9 +297,13 @@ class Generator {
     const Vec e = (b - a) / length, n(-e.y(), e.x());
     const double height = std::sqrt(std::max(delta1 * delta1 - 0.25 * length * length, 0.0));
     const Vec p1 = height * n;
-    // Relevant points: front nodes in a circle around M (see the departures above).
-    const double reach = (t_inv * (p1 + delta1 * n)).norm();
-    double radius = std::max(3 * side.length, 1.5 * reach);
+    // Relevant points: front nodes in a circle around M (see the departures above): every node
+    // the steps below look at lies within height + delta1 of M in normalized space, a disc
+    // that T^-1 maps into the circle of (height + delta1) |T^-1|_2 around M.
+    const double frobenius2 = t_inv.squaredNorm(), det = t_inv.determinant();
+    const double spectral = std::sqrt(
+        0.5 * (frobenius2 + std::sqrt(std::max(frobenius2 * frobenius2 - 4 * det * det, 0.0))));
+    double radius = 1.05 * (height + delta1) * spectral;
     if (wide) radius *= widen;
     std::vector<Candidate>& candidates = candidates_;
     std::vector<Vec>& nearby = nearby_;  // relevant nodes in normalized space (proximity test)

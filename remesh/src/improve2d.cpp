@@ -533,7 +533,7 @@ ImproveStats improve_mesh_2d(Mesh2& m, const SizeField<2>& field) {
     }
     stats.swaps += swap_with(m, field, n, max_swaps);
   };
-  improve(2);
+  improve(1);
   // Departure from 17.3.12: sides still far outside [1/sqrt2, sqrt2] in the metric after
   // that are split or collapsed, and one round runs again. Where fronts meet, the generator
   // may join nodes up to twice the spacing apart, and no swapping or smoothing brings such a
