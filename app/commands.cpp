@@ -311,10 +311,16 @@ void add_plot_command(CLI::App& app, Run& run) {
       ->default_val(1200)
       ->check(CLI::Range(100, 20000));
   cmd->add_option("--title", o->plot.title, "Title drawn above the mesh");
+  cmd->add_option("--window", o->plot.window,
+                  "Draw only the window XMIN YMIN XMAX YMAX (2D), e.g. --window 0 0 1 0.5")
+      ->expected(4);
   cmd->add_flag("--no-edges", o->no_edges, "Do not draw the cell edges");
   cmd->add_flag("--no-fill", o->no_fill, "Do not fill 2D cells by quality");
   cmd->callback([o, &run] {
     run = [o] {
+      const std::vector<double>& win = o->plot.window;
+      if (!win.empty() && !(win[0] < win[2] && win[1] < win[3]))
+        throw InputError("--window", "", "XMIN must be below XMAX and YMIN below YMAX");
       o->plot.edges = !o->no_edges;
       o->plot.fill = !o->no_fill;
       const AnyMesh mesh = read_input(o->mesh);

@@ -136,6 +136,23 @@ void plot_mesh<2>(const SimplexMesh<2>& mesh, const std::string& path, const Plo
     lo = lo.cwiseMin(mesh.point(v));
     hi = hi.cwiseMax(mesh.point(v));
   }
+  const bool windowed = o.window.size() == 4;
+  if (windowed) {
+    lo = {o.window[0], o.window[1]};
+    hi = {o.window[2], o.window[3]};
+  }
+  // A cell is drawn when its box meets the picture's.
+  auto visible = [&](std::span<const Id, 3> cv) {
+    if (!windowed) return true;
+    Eigen::Vector2d clo = mesh.point(cv[0]), chi = clo;
+    for (int k = 1; k < 3; ++k) {
+      clo = clo.cwiseMin(mesh.point(cv[k]));
+      chi = chi.cwiseMax(mesh.point(cv[k]));
+    }
+    return (clo.array() <= hi.array()).all() && (chi.array() >= lo.array()).all();
+  };
+  Id shown = 0;
+  for (Id c = 0; c < mesh.num_cells(); ++c) shown += visible(mesh.cell(c));
   const double margin = 40, top = o.title.empty() ? margin : margin + 24, bar = o.fill ? 50 : 0;
   const double w = o.width - 2 * margin;
   const Eigen::Vector2d extent = (hi - lo).cwiseMax(1e-300);
@@ -147,10 +164,15 @@ void plot_mesh<2>(const SimplexMesh<2>& mesh, const std::string& path, const Plo
     const Eigen::Vector2d p = mesh.point(v);
     return Eigen::Vector2d(margin + (p.x() - lo.x()) * scale, top + (hi.y() - p.y()) * scale);
   };
-  const bool dense = mesh.num_cells() > 200000;  // edges would be a blur: fill only
+  const bool dense = shown > 200000;  // edges would be a blur: fill only
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  if (windowed) {
+    cairo_rectangle(cr, margin, top, w, h);
+    cairo_clip(cr);
+  }
   for (Id c = 0; c < mesh.num_cells(); ++c) {
     const auto cv = mesh.cell(c);
+    if (!visible(cv)) continue;
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector2d p = to_page(cv[k]);
       k == 0 ? cairo_move_to(cr, p.x(), p.y()) : cairo_line_to(cr, p.x(), p.y());
@@ -182,6 +204,7 @@ void plot_mesh<2>(const SimplexMesh<2>& mesh, const std::string& path, const Plo
     cairo_line_to(cr, b.x(), b.y());
     cairo_stroke(cr);
   }
+  cairo_reset_clip(cr);
   draw_title(cr, o.title, margin, margin);
   if (o.fill) draw_colour_bar(cr, margin, top + h + 20, std::min(300.0, w), 12);
   canvas.finish();

@@ -6,6 +6,7 @@
 #include <aftmesh/core/mesh.hpp>
 
 #include <string>
+#include <vector>
 
 namespace aftmesh::cli {
 
@@ -14,6 +15,9 @@ struct PlotOptions {
   bool edges = true;  // draw the cell edges
   bool fill = true;   // fill cells by quality (2D)
   std::string title;  // drawn at the top when not empty
+  // 2D: draw only this window (x_min, y_min, x_max, y_max), cells clipped at its edges; empty:
+  // the whole mesh.
+  std::vector<double> window;
 };
 
 // Throws InputError for an unknown extension, WorkError when the file cannot be written.

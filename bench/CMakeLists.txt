@@ -13,3 +13,15 @@ add_executable(background_bench background_bench.cpp)
 target_link_libraries(background_bench PRIVATE aftmesh::metric benchmark::benchmark)
 target_include_directories(background_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 aftmesh_set_warnings(background_bench)
+
+# Generation time of the 2D advancing front against the number of triangles (17.3.11).
+add_executable(aft2d_bench aft2d_bench.cpp)
+target_link_libraries(aft2d_bench PRIVATE aftmesh::remesh CLI11::CLI11)
+target_compile_definitions(aft2d_bench PRIVATE AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
+aftmesh_set_warnings(aft2d_bench)
+
+# Swapping and smoothing (17.3.12) on SimplexMesh against the same algorithm on OpenMesh.
+add_executable(openmesh_bench openmesh_bench.cpp)
+target_link_libraries(openmesh_bench PRIVATE aftmesh::remesh CLI11::CLI11 OpenMeshCore)
+target_compile_definitions(openmesh_bench PRIVATE AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
+aftmesh_set_warnings(openmesh_bench)

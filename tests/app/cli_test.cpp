@@ -313,4 +313,20 @@ TEST(Cli, PlotWritesAPngAndLeavesNoTemporary) {
   EXPECT_FALSE(fs::exists(temp("x.bmp")));
 }
 
+// --window draws a part of the mesh: a smaller picture file than the whole (fewer cells), and
+// an empty window is bad usage.
+TEST(Cli, PlotWindow) {
+  const std::string whole = temp("whole.svg"), part = temp("part.svg");
+  const std::string mesh = AFTMESH_CASES "/cylinder/cylinder.mesh";
+  ASSERT_EQ(run("--quiet plot " + mesh + " -o " + whole).code, 0);
+  const Result r = run("--quiet plot " + mesh + " -o " + part + " --window 0.1 0.1 0.3 0.3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(fs::file_size(part), 0u);
+  EXPECT_LT(fs::file_size(part), fs::file_size(whole) / 2);
+  const Result bad = run("plot " + mesh + " -o " + temp("bad.png") + " --window 1 0 0 1");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--window"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(temp("bad.png")));
+}
+
 }  // namespace
