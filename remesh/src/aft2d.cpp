@@ -17,6 +17,7 @@
 //  - A side without a consistent candidate is delayed and retried (the chapter leaves recovery
 //    unspecified); after Aft2Options::max_attempts a wider search runs (every relevant front
 //    node on the left, best angle first; more heights for new points) before giving up.
+#include <aftmesh/core/adt.hpp>
 #include <aftmesh/core/bucket_grid.hpp>
 #include <aftmesh/core/predicates.hpp>
 #include <aftmesh/remesh/aft2d.hpp>
@@ -24,8 +25,10 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <queue>
 #include <sstream>
+#include <type_traits>
 
 namespace aftmesh {
 namespace {
@@ -43,13 +46,16 @@ double ideal_distance(double length) {
   return 1.0;
 }
 
+// Index: the search structure for front nodes and sides, BucketGrid<2> or BoxTree<2> (the ADT);
+// see the note on the search structures below.
+template <class Index>
 class Generator {
  public:
   Generator(const Front2& front, const SizeField<2>& field, const Aft2Options& options)
       : field_(field),
         options_(options),
-        nodes_(bounds(front).first, bounds(front).second, cell_size(front)),
-        side_index_(bounds(front).first, bounds(front).second, cell_size(front)) {
+        nodes_(make_index(front)),
+        side_index_(make_index(front)) {
     for (const Vec& p : front.points) mesh_.add_vertex(p);
     degree_.assign(front.points.size(), 0);
     slot_of_node_.assign(front.points.size(), no_id);
@@ -117,15 +123,23 @@ class Generator {
     }
   };
 
-  // The buckets of the front's search grids: the median side of the initial front. See the
-  // note on the search structures below.
-  static double cell_size(const Front2& f) {
-    std::vector<double> lengths;
-    lengths.reserve(f.sides.size());
-    for (const auto& [a, b] : f.sides) lengths.push_back((f.points[b] - f.points[a]).norm());
-    if (lengths.empty()) return 1.0;
-    std::nth_element(lengths.begin(), lengths.begin() + long(lengths.size() / 2), lengths.end());
-    return lengths[lengths.size() / 2];
+  // The buckets of the front's search grids: the initial front's side at the 75th percentile
+  // (larger sides cost more buckets per side, smaller ones more sides per bucket; on
+  // square-hole, 3.8·10^5 triangles, the front took 2.1 s with the median side, 0.86 s with
+  // the 75th percentile, 0.90 s with the largest).
+  static Index make_index(const Front2& f) {
+    const auto [lo, hi] = bounds(f);
+    if constexpr (std::is_same_v<Index, BoxTree<2>>) {
+      return Index(lo, hi);
+    } else {
+      std::vector<double> lengths;
+      lengths.reserve(f.sides.size());
+      for (const auto& [a, b] : f.sides) lengths.push_back((f.points[b] - f.points[a]).norm());
+      if (lengths.empty()) return Index(lo, hi, 1.0);
+      const auto at = lengths.begin() + long(3 * (lengths.size() - 1) / 4);
+      std::nth_element(lengths.begin(), at, lengths.end());
+      return Index(lo, hi, *at);
+    }
   }
 
   static std::pair<Box, Box> bounds(const Front2& f) {
@@ -394,11 +408,11 @@ class Generator {
   std::vector<Id> first_out_;  // per node: the first front side leaving it
   std::vector<int> degree_;
   // Front nodes and front sides, for the searches of steps 2 and 5. Departure: a bucket grid
-  // instead of the chapter's ADT (17.4.4): bench/README.md measures the ADT 5-11x slower on
-  // the front's churn in 2D. The grid's buckets are the median initial side; a strongly graded
-  // field makes it scan more buckets or longer ones, never miss a side.
-  BucketGrid<2> nodes_;
-  BucketGrid<2> side_index_;
+  // instead of the chapter's ADT (17.4.4) unless the field is strongly graded (see
+  // advance_front_2d): bench/README.md measures the ADT 5-11x slower on the front's churn in
+  // 2D. Either structure finds every box that meets the query; only the speed differs.
+  Index nodes_;  // point boxes
+  Index side_index_;
   struct Candidate {
     double order;  // circle centre along the height: the smallest first
     Id node;       // no_id: a new point
@@ -414,11 +428,40 @@ class Generator {
   Id hint_ = no_id;
 };
 
+// The ratio of the largest to the smallest spacing (1/sqrt(det T)) the field asks for, sampled
+// at the front's nodes and on a 32 x 32 lattice over their box.
+double spacing_ratio(const Front2& front, const SizeField<2>& field) {
+  if (front.points.empty()) return 1;
+  Vec lo = front.points[0], hi = lo;
+  for (const Vec& p : front.points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  double smallest = std::numeric_limits<double>::infinity(), largest = 0;
+  Id hint = no_id;
+  auto sample = [&](const Vec& x) {
+    const double h = 1 / std::sqrt(std::abs(field.transformation(x, &hint).determinant()));
+    smallest = std::min(smallest, h);
+    largest = std::max(largest, h);
+  };
+  const std::size_t stride = std::max<std::size_t>(1, front.points.size() / 1024);
+  for (std::size_t i = 0; i < front.points.size(); i += stride) sample(front.points[i]);
+  for (int i = 0; i <= 32; ++i)
+    for (int j = 0; j <= 32; ++j)
+      sample(lo + Vec(i / 32.0 * (hi.x() - lo.x()), j / 32.0 * (hi.y() - lo.y())));
+  return smallest > 0 ? largest / smallest : std::numeric_limits<double>::infinity();
+}
+
 }  // namespace
 
 Aft2Result advance_front_2d(const Front2& front, const SizeField<2>& field,
                             const Aft2Options& options) {
-  return Generator(front, field, options).run();
+  // A bucket grid where the spacing varies less than 32:1, the ADT beyond: a grid has one
+  // bucket size, and strongly graded fronts either copy their large sides into many buckets or
+  // crowd their small ones into few (naca0012, 400:1: 1.25 s on the grid, 0.02 s on the ADT).
+  if (spacing_ratio(front, field) <= 32)
+    return Generator<BucketGrid<2>>(front, field, options).run();
+  return Generator<BoxTree<2>>(front, field, options).run();
 }
 
 }  // namespace aftmesh
