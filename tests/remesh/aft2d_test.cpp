@@ -122,6 +122,24 @@ TEST(Aft2d, RandomMultiplyConnectedDomainsAreAllValid) {
   EXPECT_EQ(runs, 500);
 }
 
+// Strongly graded fields (a point source 75 times finer than the rest) take the ADT path of
+// the generator instead of the bucket grid: the same validity.
+TEST(Aft2d, StronglyGradedDomainsAreValid) {
+  std::mt19937_64 rng(17);
+  for (int t = 0; t < 20; ++t) {
+    json loops = json::array();
+    loops.push_back(polygon_loop(star(rng, {0, 0}, 10, 5 + int(rng() % 20), true), 1));
+    if (t % 2)
+      loops.push_back(polygon_loop(star(rng, {3.5, 0}, 1.5, 3 + int(rng() % 8), false), 2));
+    const json spacing = {
+        {"constant", {{"spacing", 1.5}}},
+        {"sources",
+         {{{"type", "point"}, {"points", {{0, -4}}}, {"delta1", 0.02}, {"D", 0.5}, {"xc", 0.05}}}}};
+    const Meshed m = mesh_domain({{"loops", loops}, {"spacing", spacing}});
+    expect_valid(m, "graded domain " + std::to_string(t));
+  }
+}
+
 // A 4-degree corner: the front there has no consistent candidate for a while, and the side
 // given up is closed by its neighbour's triangle. It once reported a stall with an empty front.
 TEST(Aft2d, SharpCornerMeshes) {
