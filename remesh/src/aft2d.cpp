@@ -51,11 +51,20 @@ double ideal_distance(double length) {
 template <class Index>
 class Generator {
  public:
-  Generator(const Front2& front, const SizeField<2>& field, const Aft2Options& options)
+  // expected_triangles: an estimate, to size the arrays once (growing them by doubling cost
+  // copies and page faults, 15-20% of a 10^6-triangle run).
+  Generator(const Front2& front, const SizeField<2>& field, const Aft2Options& options,
+            std::size_t expected_triangles)
       : field_(field),
         options_(options),
         nodes_(make_index(front)),
         side_index_(make_index(front)) {
+    const std::size_t vertices = expected_triangles / 2 + front.points.size();
+    mesh_.coords.reserve(2 * vertices);
+    mesh_.cell2vert.reserve(3 * expected_triangles);
+    degree_.reserve(vertices);
+    first_out_.reserve(vertices);
+    slot_of_node_.reserve(vertices);
     for (const Vec& p : front.points) mesh_.add_vertex(p);
     degree_.assign(front.points.size(), 0);
     slot_of_node_.assign(front.points.size(), no_id);
@@ -428,28 +437,44 @@ class Generator {
   Id hint_ = no_id;
 };
 
-// The ratio of the largest to the smallest spacing (1/sqrt(det T)) the field asks for, sampled
-// at the front's nodes and on a 32 x 32 lattice over their box.
-double spacing_ratio(const Front2& front, const SizeField<2>& field) {
-  if (front.points.empty()) return 1;
+// What the field asks for, sampled at the front's nodes and on a 32 x 32 lattice over their
+// box: the ratio of the largest to the smallest spacing (1/sqrt(det T)), and about how many
+// triangles fill the front (its area times the mean density det T / (sqrt3/4)).
+struct FieldSurvey {
+  double spacing_ratio = 1;
+  double triangles = 0;
+};
+
+FieldSurvey survey(const Front2& front, const SizeField<2>& field) {
+  FieldSurvey out;
+  if (front.points.empty()) return out;
   Vec lo = front.points[0], hi = lo;
   for (const Vec& p : front.points) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  double smallest = std::numeric_limits<double>::infinity(), largest = 0;
+  double smallest = std::numeric_limits<double>::infinity(), largest = 0, density = 0;
   Id hint = no_id;
   auto sample = [&](const Vec& x) {
-    const double h = 1 / std::sqrt(std::abs(field.transformation(x, &hint).determinant()));
+    const double det = std::abs(field.transformation(x, &hint).determinant());
+    const double h = 1 / std::sqrt(det);
     smallest = std::min(smallest, h);
     largest = std::max(largest, h);
+    return det / (std::sqrt(3.0) / 4);
   };
   const std::size_t stride = std::max<std::size_t>(1, front.points.size() / 1024);
   for (std::size_t i = 0; i < front.points.size(); i += stride) sample(front.points[i]);
   for (int i = 0; i <= 32; ++i)
     for (int j = 0; j <= 32; ++j)
-      sample(lo + Vec(i / 32.0 * (hi.x() - lo.x()), j / 32.0 * (hi.y() - lo.y())));
-  return smallest > 0 ? largest / smallest : std::numeric_limits<double>::infinity();
+      density += sample(lo + Vec(i / 32.0 * (hi.x() - lo.x()), j / 32.0 * (hi.y() - lo.y())));
+  double area = 0;  // the region on the left of the sides
+  for (const auto& [a, b] : front.sides) {
+    const Vec pa = front.points[a], pb = front.points[b];
+    area += 0.5 * (pa.x() * pb.y() - pa.y() * pb.x());
+  }
+  out.spacing_ratio = smallest > 0 ? largest / smallest : std::numeric_limits<double>::infinity();
+  out.triangles = std::max(area, 0.0) * density / (33 * 33);
+  return out;
 }
 
 }  // namespace
@@ -459,9 +484,14 @@ Aft2Result advance_front_2d(const Front2& front, const SizeField<2>& field,
   // A bucket grid where the spacing varies less than 32:1, the ADT beyond: a grid has one
   // bucket size, and strongly graded fronts either copy their large sides into many buckets or
   // crowd their small ones into few (naca0012, 400:1: 1.25 s on the grid, 0.02 s on the ADT).
-  if (spacing_ratio(front, field) <= 32)
-    return Generator<BucketGrid<2>>(front, field, options).run();
-  return Generator<BoxTree<2>>(front, field, options).run();
+  const FieldSurvey field_survey = survey(front, field);
+  // Reserved, not touched: an overestimate costs address space only. Capped, for fields the
+  // lattice misses.
+  const auto expected = static_cast<std::size_t>(
+      std::min({1.2 * field_survey.triangles, double(options.max_triangles), 5e7}));
+  if (field_survey.spacing_ratio <= 32)
+    return Generator<BucketGrid<2>>(front, field, options, expected).run();
+  return Generator<BoxTree<2>>(front, field, options, expected).run();
 }
 
 }  // namespace aftmesh
