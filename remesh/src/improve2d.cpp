@@ -555,7 +555,9 @@ ImproveStats improve_mesh_2d(Mesh2& m, const SizeField<2>& field) {
     stats.splits += c;
     if (c == 0) break;
   }
-  if (changes > 0) improve(1);
+  // A handful of changes (the usual case now) is left to the local optimization below rather
+  // than another round over the whole mesh.
+  if (changes > m.num_cells() / 1000) improve(1);
   // Before node_radius (aft2d.cpp), this raised the smallest angle on the square at H = 0.01
   // from 27.2 to 37.6 degrees, at a cost of 0.0007 in the mean radius ratio (maximizing the
   // star's smallest mean ratio instead lowered both).
