@@ -11,7 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <vector>
@@ -74,26 +74,29 @@ TEST_P(Case, MeshesToAValidMesh) {
   const std::string mesh = (dir_ / "mesh.mesh").string();
   Result r = run("mesh " + domain + " -o " + mesh);
   ASSERT_EQ(r.code, 0) << r.err;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.out, m, std::regex(R"((\d+) triangles, (\d+) boundary sides)")))
+  // "<domain>: N vertices, N triangles, N boundary sides -> <mesh>" (no std::regex: GCC 12
+  // warns inside it under the sanitizers).
+  unsigned long vertices = 0, triangles = 0, sides = 0;
+  const std::size_t counts = r.out.rfind(": ", r.out.find(" vertices, "));
+  ASSERT_NE(counts, std::string::npos) << r.out;
+  ASSERT_EQ(
+      std::sscanf(r.out.c_str() + counts + 2, "%lu vertices, %lu triangles, %lu boundary sides",
+                  &vertices, &triangles, &sides),
+      3)
       << r.out;
-  const unsigned long triangles = std::stoul(m[1]), sides = std::stoul(m[2]);
+  EXPECT_GT(vertices, 0u);
   EXPECT_GT(triangles, 0u);
   EXPECT_GT(sides, 0u);
 
   // The JSON report, the stable form for programs (keys in any order).
   r = run("quality --json - " + mesh);
   ASSERT_EQ(r.code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("\"valid\": true"), std::string::npos) << r.out;
-  auto number = [&](const std::string& pattern) {
-    std::smatch n;
-    EXPECT_TRUE(std::regex_search(r.out, n, std::regex(pattern))) << pattern << " in " << r.out;
-    return n.empty() ? -1.0 : std::stod(n[1]);
-  };
+  const nlohmann::json report = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(report.at("valid").get<bool>()) << r.out;
   // The file holds what the generator made: the same cells and boundary sides.
-  EXPECT_EQ(number(R"re("cells":\s*(\d+))re"), static_cast<double>(triangles));
-  EXPECT_EQ(number(R"re("boundary_facets":\s*(\d+))re"), static_cast<double>(sides));
-  const double min_angle = number(R"re("angles":\s*\{[^}]*"min":\s*([-+0-9.eE]+))re");
+  EXPECT_EQ(report.at("cells").get<unsigned long>(), triangles);
+  EXPECT_EQ(report.at("boundary_facets").get<unsigned long>(), sides);
+  const double min_angle = report.at("angles").at("min").get<double>();
   EXPECT_GT(min_angle, 0);
   if (!kStretched.count(GetParam())) {
     EXPECT_GT(min_angle, kMinAngleFloor) << r.out;
