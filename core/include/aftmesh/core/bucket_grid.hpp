@@ -32,7 +32,7 @@ class BucketGrid {
         total *= static_cast<std::size_t>(n_[k]);
       }
       if (total <= max_cells) {
-        cells_.resize(total);
+        head_.assign(total, no_id);
         break;
       }
       h *= 1.5;
@@ -54,7 +54,18 @@ class BucketGrid {
       o.first[k] = index(min[k], k);
       o.last[k] = index(max[k], k);
     }
-    for_cells(o.first, o.last, [&](std::size_t c) { cells_[c].push_back(object); });
+    for_cells(o.first, o.last, [&](std::size_t c) {
+      Id e;  // an entry from the pool: no allocation per bucket
+      if (free_ != no_id) {
+        e = free_;
+        free_ = entries_[e].next;
+      } else {
+        e = static_cast<Id>(entries_.size());
+        entries_.emplace_back();
+      }
+      entries_[e] = {object, head_[c]};
+      head_[c] = e;
+    });
     ++size_;
   }
 
@@ -62,11 +73,14 @@ class BucketGrid {
     if (!contains(object)) return false;
     Object& o = objects_[object];
     for_cells(o.first, o.last, [&](std::size_t c) {
-      std::vector<Id>& cell = cells_[c];
-      auto it = std::find(cell.begin(), cell.end(), object);
-      assert(it != cell.end());
-      *it = cell.back();
-      cell.pop_back();
+      for (Id* link = &head_[c]; *link != no_id; link = &entries_[*link].next)
+        if (entries_[*link].object == object) {
+          const Id e = *link;
+          *link = entries_[e].next;
+          entries_[e].next = free_;
+          free_ = e;
+          break;
+        }
     });
     o.live = false;
     --size_;
@@ -84,7 +98,8 @@ class BucketGrid {
     }
     std::array<long, Dim> at = first;
     for (;;) {
-      for (Id id : cells_[flat(at)]) {
+      for (Id e = head_[flat(at)]; e != no_id; e = entries_[e].next) {
+        const Id id = entries_[e].object;
         const Object& o = objects_[id];
         bool reference = true, overlaps = true;
         for (int k = 0; k < Dim; ++k) {
@@ -136,7 +151,15 @@ class BucketGrid {
   Vec origin_;
   double inv_h_ = 1.0;
   std::array<long, Dim> n_{};
-  std::vector<std::vector<Id>> cells_;
+  // Each bucket is a singly linked list of entries in one pool, with a free list: buckets
+  // cost 4 bytes and inserting allocates nothing once the pool has grown (a vector per
+  // bucket made a malloc on most first inserts and kept its capacity).
+  struct Entry {
+    Id object = no_id, next = no_id;
+  };
+  std::vector<Id> head_;
+  std::vector<Entry> entries_;
+  Id free_ = no_id;
   std::vector<Object> objects_;
   std::size_t size_ = 0;
 };
