@@ -1,75 +1,16 @@
 #include "histogram.hpp"
 
-#include <cairo-pdf.h>
-#include <cairo-svg.h>
+#include "canvas.hpp"
+
 #include <cairo.h>
 #include <aftmesh/core/error.hpp>
-#include <aftmesh/solver_io/atomic_file.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 
 namespace aftmesh::cli {
 namespace {
-
-enum class Format { png, svg, pdf };
-
-Format format_of(const std::string& path) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".png") return Format::png;
-  if (ext == ".svg") return Format::svg;
-  if (ext == ".pdf") return Format::pdf;
-  throw InputError(path, "", "cannot draw '" + ext + "' pictures (supported: .png, .svg, .pdf)");
-}
-
-// A Cairo surface of the kind the extension asks for, written through an AtomicFile.
-class Page {
- public:
-  Page(const std::string& path, double width, double height)
-      : format_(format_of(path)), file_(path) {
-    if (format_ == Format::png) {
-      surface_ = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, int(width), int(height));
-    } else if (format_ == Format::svg) {
-      surface_ = cairo_svg_surface_create(file_.temp_path().c_str(), width, height);
-    } else {
-      surface_ = cairo_pdf_surface_create(file_.temp_path().c_str(), width, height);
-    }
-    cr_ = cairo_create(surface_);
-    cairo_set_source_rgb(cr_, 1, 1, 1);
-    cairo_paint(cr_);
-  }
-  ~Page() {
-    if (cr_) cairo_destroy(cr_);
-    if (surface_) cairo_surface_destroy(surface_);
-  }
-  Page(const Page&) = delete;
-  Page& operator=(const Page&) = delete;
-  cairo_t* cr() { return cr_; }
-
-  void finish() {
-    cairo_destroy(cr_);
-    cr_ = nullptr;
-    cairo_status_t status = CAIRO_STATUS_SUCCESS;
-    if (format_ == Format::png)
-      status = cairo_surface_write_to_png(surface_, file_.temp_path().c_str());
-    cairo_surface_finish(surface_);
-    if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_status(surface_);
-    cairo_surface_destroy(surface_);
-    surface_ = nullptr;
-    if (status != CAIRO_STATUS_SUCCESS)
-      throw WorkError(file_.target() +
-                      ": cannot write the picture: " + cairo_status_to_string(status));
-    file_.commit();
-  }
-
- private:
-  Format format_;
-  AtomicFile file_;
-  cairo_surface_t* surface_ = nullptr;
-  cairo_t* cr_ = nullptr;
-};
 
 // A tick spacing of 1, 2, 3 or 5 times a power of ten giving about `ticks` ticks over `range`.
 double tick_step(double range, int ticks) {
@@ -199,7 +140,7 @@ void draw_panel(cairo_t* cr, const Distribution& d, double x0, double y0, double
 
 }  // namespace
 
-void check_histogram_path(const std::string& path) { format_of(path); }
+void check_histogram_path(const std::string& path) { picture_format(path); }
 
 void plot_histograms(const QualityReport& report, const std::string& path,
                      const std::string& title) {
@@ -207,7 +148,7 @@ void plot_histograms(const QualityReport& report, const std::string& path,
   const double margin = 20, head = title.empty() ? 0 : 30, panel_w = 420, panel_h = 310;
   const auto panels = report.distributions();
   const int rows = int(panels.size() + columns - 1) / columns;
-  Page page(path, 2 * margin + columns * panel_w, 2 * margin + head + rows * panel_h);
+  Canvas page(path, 2 * margin + columns * panel_w, 2 * margin + head + rows * panel_h);
   cairo_t* cr = page.cr();
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   if (!title.empty()) {

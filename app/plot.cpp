@@ -1,17 +1,15 @@
 #include "plot.hpp"
 
-#include <cairo-pdf.h>
-#include <cairo-svg.h>
+#include "canvas.hpp"
+
 #include <cairo.h>
 #include <aftmesh/core/error.hpp>
 #include <aftmesh/remesh/quality.hpp>
-#include <aftmesh/solver_io/atomic_file.hpp>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <filesystem>
 #include <functional>
 #include <memory>
 #include <numeric>
@@ -45,60 +43,6 @@ Rgb marker_colour(int marker) {
       {1.000, 0.498, 0.000}, {0.651, 0.337, 0.157}, {0.969, 0.506, 0.749}, {0.600, 0.600, 0.600}};
   return palette[static_cast<unsigned>(marker) % 8];
 }
-
-// A Cairo surface of the kind the extension asks for, written through an AtomicFile.
-class Canvas {
- public:
-  Canvas(const std::string& path, double width, double height) : file_(path) {
-    const std::string ext = std::filesystem::path(path).extension().string();
-    if (ext == ".png") {
-      kind_ = Kind::png;
-      surface_ = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, int(width), int(height));
-    } else if (ext == ".svg") {
-      kind_ = Kind::vector;
-      surface_ = cairo_svg_surface_create(file_.temp_path().c_str(), width, height);
-    } else if (ext == ".pdf") {
-      kind_ = Kind::vector;
-      surface_ = cairo_pdf_surface_create(file_.temp_path().c_str(), width, height);
-    } else {
-      throw InputError(path, "",
-                       "cannot draw '" + ext + "' pictures (supported: .png, .svg, .pdf)");
-    }
-    cr_ = cairo_create(surface_);
-    cairo_set_source_rgb(cr_, 1, 1, 1);
-    cairo_paint(cr_);
-  }
-  ~Canvas() {
-    if (cr_) cairo_destroy(cr_);
-    if (surface_) cairo_surface_destroy(surface_);
-  }
-  Canvas(const Canvas&) = delete;
-  Canvas& operator=(const Canvas&) = delete;
-  cairo_t* cr() { return cr_; }
-
-  void finish() {
-    cairo_destroy(cr_);
-    cr_ = nullptr;
-    cairo_status_t status = CAIRO_STATUS_SUCCESS;
-    if (kind_ == Kind::png)
-      status = cairo_surface_write_to_png(surface_, file_.temp_path().c_str());
-    cairo_surface_finish(surface_);
-    if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_status(surface_);
-    cairo_surface_destroy(surface_);
-    surface_ = nullptr;
-    if (status != CAIRO_STATUS_SUCCESS)
-      throw WorkError(file_.target() +
-                      ": cannot write the picture: " + cairo_status_to_string(status));
-    file_.commit();
-  }
-
- private:
-  enum class Kind { png, vector };
-  AtomicFile file_;
-  Kind kind_ = Kind::png;
-  cairo_surface_t* surface_ = nullptr;
-  cairo_t* cr_ = nullptr;
-};
 
 void draw_title(cairo_t* cr, const std::string& title, double x, double y) {
   if (title.empty()) return;

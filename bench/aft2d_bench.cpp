@@ -33,6 +33,8 @@
 #include <utility>
 #include <vector>
 
+#include "bench_support.hpp"
+
 #ifndef AFTMESH_CASES
 #error "AFTMESH_CASES (the cases/ folder) must be defined by the build"
 #endif
@@ -40,34 +42,9 @@
 namespace {
 
 using namespace aftmesh;
-
-// CPU time of this thread, in seconds: the generator is single-threaded, and CPU time is less
-// disturbed than wall time by other work on a shared machine.
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-double wall_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-
-// A field with every spacing multiplied by s (T divided by s, eq. 17.1): the case's own
-// grading, finer or coarser. NE scales about as s^-2.
-class ScaledSizeField final : public SizeField<2> {
- public:
-  ScaledSizeField(std::shared_ptr<const SizeField<2>> base, double s)
-      : base_(std::move(base)), inv_(1 / s) {}
-  Matrix<2> transformation(const Vector<2>& x, Id* hint = nullptr) const override {
-    return inv_ * base_->transformation(x, hint);
-  }
-
- private:
-  std::shared_ptr<const SizeField<2>> base_;
-  double inv_;
-};
+using bench::cpu_seconds;
+using bench::ScaledSizeField;
+using bench::wall_seconds;
 
 [[noreturn]] void fail(const std::string& what) {
   std::fprintf(stderr, "aft2d_bench: FAILED: %s\n", what.c_str());

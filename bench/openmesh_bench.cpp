@@ -39,6 +39,8 @@
 #include <utility>
 #include <vector>
 
+#include "bench_support.hpp"
+
 #ifndef AFTMESH_CASES
 #error "AFTMESH_CASES (the cases/ folder) must be defined by the build"
 #endif
@@ -46,30 +48,12 @@
 namespace {
 
 using namespace aftmesh;
+using bench::cpu_seconds;
+using bench::ScaledSizeField;
 // The default traits store float points: 24 bits of mantissa would move our vertices and
 // break the exact orientation tests, so the double traits.
 using OMesh = OpenMesh::TriMesh_ArrayKernelT<OpenMesh::DefaultTraitsDouble>;
 using Vec = Vector<2>;
-
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-
-// A field with every spacing multiplied by s (T divided by s): square-hole's own grading, finer.
-class ScaledSizeField final : public SizeField<2> {
- public:
-  ScaledSizeField(std::shared_ptr<const SizeField<2>> base, double s)
-      : base_(std::move(base)), inv_(1 / s) {}
-  Matrix<2> transformation(const Vector<2>& x, Id* hint = nullptr) const override {
-    return inv_ * base_->transformation(x, hint);
-  }
-
- private:
-  std::shared_ptr<const SizeField<2>> base_;
-  double inv_;
-};
 
 [[noreturn]] void fail(const std::string& what) {
   std::fprintf(stderr, "openmesh_bench: FAILED: %s\n", what.c_str());

@@ -21,6 +21,7 @@
 #include <aftmesh/core/bucket_grid.hpp>
 #include <aftmesh/core/predicates.hpp>
 #include <aftmesh/remesh/aft2d.hpp>
+#include <aftmesh/remesh/quality.hpp>
 
 #include <Eigen/LU>
 #include <algorithm>
@@ -277,13 +278,6 @@ class Generator {
     return empty;
   }
 
-  // Mean ratio of a triangle given in normalized space (1: equilateral).
-  static double shape(const Vec& a, const Vec& b, const Vec& c) {
-    const double area = 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
-    const double sum = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
-    return sum > 0 ? 4 * std::sqrt(3.0) * area / sum : 0;
-  }
-
   // Does a front side other than s pass within `spacing` (normalized, around m) of point pc?
   bool near_front(Id s, const Vec& pc, const Vec& m, const Matrix<2>& t, double t_inv_norm,
                   double spacing) const {
@@ -366,7 +360,8 @@ class Generator {
     for (const Candidate& cand : candidates) {
       if (cand.node != no_id) {
         // Not a sliver, unless the recovery search has nothing better.
-        if (!wide && shape(a, b, cand.normalized) < 0.2) continue;
+        if (!wide && triangle_mean_ratio({a.data(), b.data(), cand.normalized.data()}) < 0.2)
+          continue;
         if (consistent(s, point(cand.node), cand.node)) {
           ++stats_.existing_node_chosen;
           accept(s, cand.node);

@@ -3,6 +3,7 @@
 #include <aftmesh/core/simplex.hpp>
 #include <aftmesh/core/topology.hpp>
 #include <aftmesh/remesh/improve2d.hpp>
+#include <aftmesh/remesh/quality.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -43,20 +44,53 @@ bool in_circle(const Vec& a, const Vec& b, const Vec& c, const Vec& d) {
   return det > 1e-10 * scale;
 }
 
+// Neighbour arrays (cell_neighbours): n[3 c + i] is the cell across the side opposite
+// vertex i of c. These keep them up to date through local changes.
+
+// The neighbour of `cell` across the side opposite its vertex `opposite`.
+Id& across(const Mesh2& m, std::vector<Id>& n, Id cell, Id opposite) {
+  for (int k = 0; k < 2; ++k)
+    if (m.cell2vert[3 * cell + k] == opposite) return n[3 * cell + k];
+  return n[3 * cell + 2];
+}
+
+// In `cell` (if any), the neighbour `from` becomes `to`.
+void repoint(std::vector<Id>& n, Id cell, Id from, Id to) {
+  if (cell == no_id) return;
+  for (int k = 0; k < 3; ++k)
+    if (n[3 * cell + k] == from) n[3 * cell + k] = to;
+}
+
+// The vertex of cell d that is not on its side a-b.
+Id apex(const Mesh2& m, Id d, Id a, Id b) {
+  Id apex = no_id;
+  for (int k = 0; k < 3; ++k) {
+    const Id w = m.cell2vert[3 * d + k];
+    if (w != a && w != b) apex = w;
+  }
+  return apex;
+}
+
+// Swaps the side AB shared by c = (C, A, B) and d = (D, B, A) for CD: c becomes (C, A, D) and
+// d (C, D, B), the neighbours kept up to date.
+void flip(Mesh2& m, std::vector<Id>& n, Id c, Id d, Id vc, Id va, Id vb, Id vd) {
+  // Outer neighbours: of c across BC and CA, of d across AD and DB.
+  const Id n_bc = across(m, n, c, va), n_ca = across(m, n, c, vb);
+  const Id n_db = across(m, n, d, va), n_ad = across(m, n, d, vb);
+  m.cell2vert[3 * c + 0] = vc, m.cell2vert[3 * c + 1] = va, m.cell2vert[3 * c + 2] = vd;
+  m.cell2vert[3 * d + 0] = vc, m.cell2vert[3 * d + 1] = vd, m.cell2vert[3 * d + 2] = vb;
+  // c = (C, A, D): opposite C is AD, opposite A is DC (d), opposite D is CA.
+  n[3 * c + 0] = n_ad, n[3 * c + 1] = d, n[3 * c + 2] = n_ca;
+  // d = (C, D, B): opposite C is DB, opposite D is BC, opposite B is CD (c).
+  n[3 * d + 0] = n_db, n[3 * d + 1] = n_bc, n[3 * d + 2] = c;
+  repoint(n, n_ad, d, c);
+  repoint(n, n_bc, c, d);
+}
+
 // Swapping with the neighbours kept up to date. Each interior side is looked at, and the
 // sides around a swap are looked at again (a stack instead of passes over all sides).
 std::size_t swap_with(Mesh2& m, const SizeField<2>& field, std::vector<Id>& n,
                       std::size_t max_swaps) {
-  auto across = [&](Id cell, Id opposite) -> Id& {  // the neighbour opposite a vertex
-    for (int k = 0; k < 2; ++k)
-      if (m.cell2vert[3 * cell + k] == opposite) return n[3 * cell + k];
-    return n[3 * cell + 2];
-  };
-  auto repoint = [&](Id cell, Id from, Id to) {
-    if (cell == no_id) return;
-    for (int k = 0; k < 3; ++k)
-      if (n[3 * cell + k] == from) n[3 * cell + k] = to;
-  };
   // Sides as (cell, local side) with cell < neighbour, so each is on the stack once at first.
   std::vector<std::pair<Id, int>> stack;
   stack.reserve(std::size_t(m.num_cells()) * 3 / 2);
@@ -73,11 +107,7 @@ std::size_t swap_with(Mesh2& m, const SizeField<2>& field, std::vector<Id>& n,
     // c = (C, A, B) with the shared side AB opposite C (simplex.hpp: edge i = (v_i+1, v_i+2)).
     const Id vc = m.cell2vert[3 * c + i];
     const Id va = m.cell2vert[3 * c + (i + 1) % 3], vb = m.cell2vert[3 * c + (i + 2) % 3];
-    Id vd = no_id;
-    for (int k = 0; k < 3; ++k) {
-      const Id w = m.cell2vert[3 * d + k];
-      if (w != va && w != vb) vd = w;
-    }
+    const Id vd = apex(m, d, va, vb);
     if (m.marker_of_cell(c) != m.marker_of_cell(d)) continue;  // not across regions
     // The max-min angle rule of 17.3.12, with angles measured in the metric (T at the side's
     // midpoint). For a convex quadrilateral the diagonal that maximizes the smallest of the six
@@ -87,17 +117,7 @@ std::size_t swap_with(Mesh2& m, const SizeField<2>& field, std::vector<Id>& n,
     if (!in_circle(t * m.point(vc), t * m.point(va), t * m.point(vb), t * m.point(vd))) continue;
     // New pair: (C, A, D) and (C, D, B), both positively oriented (the quadrilateral convex).
     if (!positive(m, vc, va, vd) || !positive(m, vc, vd, vb)) continue;
-    // Outer neighbours: of c across BC and CA, of d across AD and DB.
-    const Id n_bc = across(c, va), n_ca = across(c, vb);
-    const Id n_db = across(d, va), n_ad = across(d, vb);
-    m.cell2vert[3 * c + 0] = vc, m.cell2vert[3 * c + 1] = va, m.cell2vert[3 * c + 2] = vd;
-    m.cell2vert[3 * d + 0] = vc, m.cell2vert[3 * d + 1] = vd, m.cell2vert[3 * d + 2] = vb;
-    // c = (C, A, D): opposite C is AD, opposite A is DC (d), opposite D is CA.
-    n[3 * c + 0] = n_ad, n[3 * c + 1] = d, n[3 * c + 2] = n_ca;
-    // d = (C, D, B): opposite C is DB, opposite D is BC, opposite B is CD (c).
-    n[3 * d + 0] = n_db, n[3 * d + 1] = n_bc, n[3 * d + 2] = c;
-    repoint(n_ad, d, c);
-    repoint(n_bc, c, d);
+    flip(m, n, c, d, vc, va, vb, vd);
     ++swaps;
     // The four sides of the quadrilateral may now want a swap.
     stack.push_back({c, 0});
@@ -166,9 +186,7 @@ double metric_length(const SizeField<2>& field, const Vec& a, const Vec& b, Id* 
 
 // Mean ratio of a triangle in physical space (1: equilateral), for the collapse guard.
 double mean_ratio(const Vec& a, const Vec& b, const Vec& c) {
-  const double area = 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
-  const double sum = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
-  return sum > 0 ? 4 * std::sqrt(3.0) * area / sum : 0;
+  return triangle_mean_ratio({a.data(), b.data(), c.data()});
 }
 
 // Swaps towards regular valences: an interior side AB (triangles ABC, BAD) becomes CD when
@@ -197,16 +215,6 @@ std::size_t valence_swaps(Mesh2& m, const SizeField<2>& field, std::vector<Id>& 
     const int d = count[v] + change - ideal[v];
     return d * d;
   };
-  auto across = [&](Id cell, Id opposite) -> Id& {
-    for (int k = 0; k < 2; ++k)
-      if (m.cell2vert[3 * cell + k] == opposite) return n[3 * cell + k];
-    return n[3 * cell + 2];
-  };
-  auto repoint = [&](Id cell, Id from, Id to) {
-    if (cell == no_id) return;
-    for (int k = 0; k < 3; ++k)
-      if (n[3 * cell + k] == from) n[3 * cell + k] = to;
-  };
   Id hint = no_id;
   std::size_t swaps = 0;
   for (Id c = 0; c < m.num_cells(); ++c)
@@ -215,11 +223,7 @@ std::size_t valence_swaps(Mesh2& m, const SizeField<2>& field, std::vector<Id>& 
       if (d == no_id || m.marker_of_cell(c) != m.marker_of_cell(d)) continue;
       const Id vc = m.cell2vert[3 * c + i];
       const Id va = m.cell2vert[3 * c + (i + 1) % 3], vb = m.cell2vert[3 * c + (i + 2) % 3];
-      Id vd = no_id;
-      for (int k = 0; k < 3; ++k) {
-        const Id w = m.cell2vert[3 * d + k];
-        if (w != va && w != vb) vd = w;
-      }
+      const Id vd = apex(m, d, va, vb);
       const int before = dev(va, 0) + dev(vb, 0) + dev(vc, 0) + dev(vd, 0);
       const int after = dev(va, -1) + dev(vb, -1) + dev(vc, 1) + dev(vd, 1);
       if (after >= before) continue;
@@ -228,14 +232,7 @@ std::size_t valence_swaps(Mesh2& m, const SizeField<2>& field, std::vector<Id>& 
       if (mean_ratio(t * m.point(vc), t * m.point(va), t * m.point(vd)) < 0.5 ||
           mean_ratio(t * m.point(vc), t * m.point(vd), t * m.point(vb)) < 0.5)
         continue;
-      const Id n_bc = across(c, va), n_ca = across(c, vb);
-      const Id n_db = across(d, va), n_ad = across(d, vb);
-      m.cell2vert[3 * c + 0] = vc, m.cell2vert[3 * c + 1] = va, m.cell2vert[3 * c + 2] = vd;
-      m.cell2vert[3 * d + 0] = vc, m.cell2vert[3 * d + 1] = vd, m.cell2vert[3 * d + 2] = vb;
-      n[3 * c + 0] = n_ad, n[3 * c + 1] = d, n[3 * c + 2] = n_ca;
-      n[3 * d + 0] = n_db, n[3 * d + 1] = n_bc, n[3 * d + 2] = c;
-      repoint(n_ad, d, c);
-      repoint(n_bc, c, d);
+      flip(m, n, c, d, vc, va, vb, vd);
       --count[va], --count[vb], ++count[vc], ++count[vd];
       ++swaps;
       break;
@@ -257,16 +254,6 @@ std::size_t split_pass(Mesh2& m, const SizeField<2>& field, double limit, std::v
                                      m.point(m.cell2vert[3 * c + (i + 2) % 3]), &hint);
       if (l > limit) longest.emplace_back(-l, c, i);
     }
-  auto across = [&](Id cell, Id opposite) -> Id {
-    for (int k = 0; k < 2; ++k)
-      if (m.cell2vert[3 * cell + k] == opposite) return n[3 * cell + k];
-    return n[3 * cell + 2];
-  };
-  auto repoint = [&](Id cell, Id from, Id to) {
-    if (cell == no_id) return;
-    for (int k = 0; k < 3; ++k)
-      if (n[3 * cell + k] == from) n[3 * cell + k] = to;
-  };
   std::sort(longest.begin(), longest.end());
   std::vector<bool> locked(m.num_cells(), false);  // new cells are never in `longest`
   std::size_t splits = 0;
@@ -278,16 +265,12 @@ std::size_t split_pass(Mesh2& m, const SizeField<2>& field, double limit, std::v
     // d -> (D, B, P) + (D, P, A). Halves of positive triangles: positive.
     const Id vc = m.cell2vert[3 * c + i];
     const Id va = m.cell2vert[3 * c + (i + 1) % 3], vb = m.cell2vert[3 * c + (i + 2) % 3];
-    Id vd = no_id;
-    for (int k = 0; k < 3; ++k) {
-      const Id w = m.cell2vert[3 * d + k];
-      if (w != va && w != vb) vd = w;
-    }
+    const Id vd = apex(m, d, va, vb);
     const Id p = m.add_vertex(0.5 * (m.point(va) + m.point(vb)));
     fixed.push_back(false);
     const int marker = m.marker_of_cell(c);
-    const Id n_bc = across(c, va), n_ca = across(c, vb);  // d = (D, B, A)
-    const Id n_ad = across(d, vb), n_db = across(d, va);
+    const Id n_bc = across(m, n, c, va), n_ca = across(m, n, c, vb);  // d = (D, B, A)
+    const Id n_ad = across(m, n, d, vb), n_db = across(m, n, d, va);
     m.cell2vert[3 * c + 0] = vc, m.cell2vert[3 * c + 1] = va, m.cell2vert[3 * c + 2] = p;
     m.cell2vert[3 * d + 0] = vd, m.cell2vert[3 * d + 1] = vb, m.cell2vert[3 * d + 2] = p;
     const Id c2 = m.add_cell({vc, p, vb}, marker);
@@ -303,8 +286,8 @@ std::size_t split_pass(Mesh2& m, const SizeField<2>& field, double limit, std::v
       n[3 * d + k] = nd[k];
       n[3 * d2 + k] = nd2[k];
     }
-    repoint(n_bc, c, c2);
-    repoint(n_ad, d, d2);
+    repoint(n, n_bc, c, c2);
+    repoint(n, n_ad, d, d2);
     ++splits;
   }
   return splits;

@@ -10,44 +10,12 @@
 #include <string_view>
 #include <vector>
 
+#include "output_buffer.hpp"
+
 namespace aftmesh {
 namespace {
 
-// Buffered binary output to a FILE*.
-class Output {
- public:
-  explicit Output(std::FILE* f) : f_(f), buf_(std::size_t(1) << 20) {}
-  void bytes(const void* p, std::size_t n) {
-    if (n > buf_.size() - used_) flush();
-    if (n > buf_.size()) {
-      ok_ = ok_ && std::fwrite(p, 1, n, f_) == n;
-      return;
-    }
-    std::memcpy(buf_.data() + used_, p, n);
-    used_ += n;
-  }
-  void text(std::string_view s) { bytes(s.data(), s.size()); }
-  template <class T>
-  void value(T x) {
-    if (buf_.size() - used_ < sizeof(T)) flush();
-    std::memcpy(buf_.data() + used_, &x, sizeof(T));
-    used_ += sizeof(T);
-  }
-  bool finish() {
-    flush();
-    return ok_;
-  }
-
- private:
-  void flush() {
-    if (used_ > 0) ok_ = ok_ && std::fwrite(buf_.data(), 1, used_, f_) == used_;
-    used_ = 0;
-  }
-  std::FILE* f_;
-  std::vector<char> buf_;
-  std::size_t used_ = 0;
-  bool ok_ = true;
-};
+using detail::Output;
 
 // One DataArray of the appended block: its XML attributes, size and the code that writes it.
 struct Array {
@@ -122,7 +90,7 @@ Array field_array(const std::string& path, const Field& field, std::size_t count
         o.bytes(t, sizeof t);
       } else {
         o.bytes(x, std::size_t(c) * sizeof(double));
-        for (int k = c; k < out; ++k) o.value(0.0);
+        for (int k = c; k < out; ++k) o.binary(0.0);
       }
     }
   };
@@ -157,22 +125,22 @@ void write_vtu(const std::string& path, const SimplexMesh<Dim>& mesh) {
                        if (Dim == 3) return o.bytes(x, nv * 3 * sizeof(double));
                        for (std::size_t i = 0; i < nv; ++i) {
                          o.bytes(x + 2 * i, 2 * sizeof(double));
-                         o.value(0.0);
+                         o.binary(0.0);
                        }
                      }};
   const Id* conn = mesh.cell2vert.data();
   const Array cells[3] = {{"Int64", "connectivity", 1, std::uint64_t(nc) * per_cell * 8,
                            [conn, nc](Output& o) {
                              for (std::size_t i = 0; i < nc * per_cell; ++i)
-                               o.value(std::int64_t(conn[i]));
+                               o.binary(std::int64_t(conn[i]));
                            }},
                           {"Int64", "offsets", 1, std::uint64_t(nc) * 8,
                            [nc](Output& o) {
                              for (std::size_t i = 1; i <= nc; ++i)
-                               o.value(std::int64_t(i * per_cell));
+                               o.binary(std::int64_t(i * per_cell));
                            }},
                           {"UInt8", "types", 1, std::uint64_t(nc), [nc](Output& o) {
-                             for (std::size_t i = 0; i < nc; ++i) o.value(vtk_type);
+                             for (std::size_t i = 0; i < nc; ++i) o.binary(vtk_type);
                            }}};
 
   // The XML part; offsets count the 8-byte (UInt64) size before each array.
@@ -224,7 +192,7 @@ void write_vtu(const std::string& path, const SimplexMesh<Dim>& mesh) {
   Output out(f);
   out.text(xml);
   for (const Array* a : order) {
-    out.value(a->bytes);
+    out.binary(a->bytes);
     a->write(out);
   }
   out.text("\n  </AppendedData>\n</VTKFile>\n");
