@@ -172,7 +172,7 @@ void add_mesh_command(CLI::App& app, Run& run) {
       std::optional<ImproveStats> improve;
       {
         Progress progress("improving");
-        improve.emplace(improve_mesh_2d(result.mesh, *field));
+        improve.emplace(improve_mesh_2d(result.mesh, *field, std::move(result.neighbours)));
       }
       lap("swapping and smoothing (17.3.12)");
       CheckOptions check_options;

@@ -7,6 +7,10 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <limits>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <exception>
 #include <string>
 
@@ -31,6 +35,14 @@ std::string one_line(std::string s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // Freed memory stays in the process (no mmap for large blocks, no trimming): each stage
+  // frees arrays of the mesh's size that the next one allocates again, and with glibc's
+  // defaults every such allocation pays its page faults anew (about 8% of the CPU time of
+  // meshing square-hole at 1.3e6 triangles was the kernel filling pages).
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+#endif
   CLI::App app("aftmesh: adaptive advancing front remeshing for CFD", "aftmesh");
   app.set_version_flag("--version", std::string("aftmesh ") + aftmesh::version);
   bool quiet = false;

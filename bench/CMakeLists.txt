@@ -2,7 +2,7 @@
 
 # Front search structures: the ADT, the bucket grid and Boost.Geometry's R-trees.
 add_executable(spatial_search_bench spatial_search_bench.cpp)
-target_link_libraries(spatial_search_bench PRIVATE aftmesh::core benchmark::benchmark Boost::headers)
+target_link_libraries(spatial_search_bench PRIVATE aftmesh::metric benchmark::benchmark Boost::headers)
 aftmesh_set_warnings(spatial_search_bench)
 # Boost 1.74's geometry includes a header of its own that it has deprecated (a #pragma message
 # on every build, not a warning): silence it.

@@ -69,7 +69,7 @@ Run run_once(const Domain2& domain, const SizeField<2>& field, bool details,
   const double t2 = cpu_seconds();
   if (result.status != Aft2Result::Status::done) fail(label + ": " + result.message);
   const double t3 = cpu_seconds();
-  r.improve_stats = improve_mesh_2d(result.mesh, field);
+  r.improve_stats = improve_mesh_2d(result.mesh, field, std::move(result.neighbours));
   const double t4 = cpu_seconds();
   r.wall = wall_seconds() - w0;
   r.boundary = t1 - t0;
@@ -149,6 +149,7 @@ std::string ne_label(double ne) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  aftmesh::bench::keep_freed_memory();
   CLI::App app{"Generation time of the 2D advancing front against the number of triangles"};
   std::vector<std::string> cases{"square", "square-hole"};
   double min_ne = 1e4, max_ne = 1e6;

@@ -3,10 +3,25 @@
 #include <aftmesh/metric/size_field.hpp>
 
 #include <ctime>
+#include <limits>
 #include <memory>
 #include <utility>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace aftmesh::bench {
+
+// Keep freed memory in the process (no mmap for large blocks, no trimming), as the aftmesh
+// CLI does: otherwise glibc tunes its thresholds as the run goes, and whichever case runs
+// first pays page faults on every build that later cases do not (a factor of up to 4 on the
+// insert rates of spatial_search_bench).
+inline void keep_freed_memory() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+#endif
+}
 
 // CPU time of the calling thread, less disturbed than wall time by other work on the machine.
 inline double cpu_seconds() {

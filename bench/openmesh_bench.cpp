@@ -158,13 +158,21 @@ bool in_circle(const Vec& a, const Vec& b, const Vec& c, const Vec& d) {
 // the four sides of the quadrilateral pushed again after a flip; at most max_passes times the
 // number of triangles flips. Edge AB with the triangles ABC and BAD (counter-clockwise)
 // becomes CD, the triangles ADC and DBC.
+// T at each vertex, once, as improve2d.cpp does (T at a side: the mean of its vertices').
+std::vector<Matrix<2>> vertex_transformations(const OMesh& om, const SizeField<2>& field) {
+  std::vector<Matrix<2>> t(om.n_vertices());
+  Id hint = no_id;
+  for (const auto v : om.vertices()) t[v.idx()] = field.transformation(vec(om, v), &hint);
+  return t;
+}
+
 std::size_t swap_openmesh_stack(OMesh& om, const SizeField<2>& field, int max_passes = 8) {
+  const std::vector<Matrix<2>> tv = vertex_transformations(om, field);
   std::vector<OpenMesh::EdgeHandle> stack;
   stack.reserve(om.n_edges());
   for (int e = int(om.n_edges()); e-- > 0;) stack.push_back(OpenMesh::EdgeHandle(e));
   const std::size_t max_swaps = std::size_t(max_passes) * om.n_faces();
   std::size_t swaps = 0;
-  Id hint = no_id;
   while (!stack.empty() && swaps < max_swaps) {
     const OpenMesh::EdgeHandle e = stack.back();
     stack.pop_back();
@@ -174,7 +182,7 @@ std::size_t swap_openmesh_stack(OMesh& om, const SizeField<2>& field, int max_pa
     const auto c = om.to_vertex_handle(om.next_halfedge_handle(h));
     const auto d = om.to_vertex_handle(om.next_halfedge_handle(o));
     const Vec pa = vec(om, a), pb = vec(om, b), pc = vec(om, c), pd = vec(om, d);
-    const Matrix<2> t = field.transformation(0.5 * (pa + pb), &hint);
+    const Matrix<2> t = 0.5 * (tv[a.idx()] + tv[b.idx()]);
     if (!in_circle(t * pc, t * pa, t * pb, t * pd)) continue;
     if (!positive(om, a, d, c) || !positive(om, d, b, c)) continue;  // not convex
     if (!om.is_flip_ok(e)) continue;                                 // CD already an edge
@@ -193,8 +201,8 @@ std::size_t swap_openmesh_stack(OMesh& om, const SizeField<2>& field, int max_pa
 // Passes over all edges until none swaps (at most max_passes). Edge AB with the triangles
 // ABC and BAD (counter-clockwise) becomes CD, the triangles ADC and DBC.
 std::size_t swap_openmesh_passes(OMesh& om, const SizeField<2>& field, int max_passes = 8) {
+  const std::vector<Matrix<2>> tv = vertex_transformations(om, field);
   std::size_t swaps = 0;
-  Id hint = no_id;
   for (int pass = 0; pass < max_passes; ++pass) {
     std::size_t this_pass = 0;
     for (const auto e : om.edges()) {
@@ -205,7 +213,7 @@ std::size_t swap_openmesh_passes(OMesh& om, const SizeField<2>& field, int max_p
       const auto d = om.to_vertex_handle(om.next_halfedge_handle(o));
       if (!positive(om, a, d, c) || !positive(om, d, b, c)) continue;  // not convex
       const Vec pa = vec(om, a), pb = vec(om, b), pc = vec(om, c), pd = vec(om, d);
-      const Matrix<2> t = field.transformation(0.5 * (pa + pb), &hint);
+      const Matrix<2> t = 0.5 * (tv[a.idx()] + tv[b.idx()]);
       const double before = std::min(min_angle(t, pa, pb, pc), min_angle(t, pb, pa, pd));
       const double after = std::min(min_angle(t, pa, pd, pc), min_angle(t, pd, pb, pc));
       if (after <= before + 1e-12) continue;

@@ -43,9 +43,7 @@
 #include <utility>
 #include <vector>
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
+#include "bench_support.hpp"
 
 namespace {
 
@@ -444,13 +442,7 @@ void register_dim() {
 }  // namespace
 
 int main(int argc, char** argv) {
-#if defined(__GLIBC__)
-  // Keep freed memory in the process (no mmap for large blocks, no trimming): otherwise glibc
-  // tunes its thresholds as the run goes, and whichever case runs first pays page faults on
-  // every build that later cases do not (a factor of up to 4 on the insert rates).
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
-#endif
+  aftmesh::bench::keep_freed_memory();
   register_dim<2>();
   register_dim<3>();
   benchmark::Initialize(&argc, argv);

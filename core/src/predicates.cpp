@@ -13,7 +13,6 @@ namespace aftmesh::predicates {
 namespace {
 
 constexpr double epsilon = 0x1p-53;  // half an ulp of 1: the unit round-off
-constexpr double orient2d_bound = (3.0 + 16.0 * epsilon) * epsilon;
 constexpr double orient3d_bound = (7.0 + 56.0 * epsilon) * epsilon;
 
 // Error-free transformations. Each writes a + b (or a * b) as x + y exactly, |y| <= ulp(x)/2.
@@ -106,11 +105,15 @@ Expansion negate(Expansion e) {
 
 double estimate(const Expansion& e) { return e.empty() ? 0.0 : e.back(); }
 
-double orient2d_exact(const double* a, const double* b, const double* c) {
+}  // namespace
+
+double detail::orient2d_exact(const double* a, const double* b, const double* c) {
   const Expansion acx = difference(a[0], c[0]), bcy = difference(b[1], c[1]);
   const Expansion acy = difference(a[1], c[1]), bcx = difference(b[0], c[0]);
   return estimate(sum(product(acx, bcy), negate(product(acy, bcx))));
 }
+
+namespace {
 
 // Shewchuk's orient3d: det[a-d; b-d; c-d] (positive when d is below abc).
 double shewchuk_orient3d_exact(const double* a, const double* b, const double* c, const double* d) {
@@ -246,19 +249,6 @@ Location locate_2d(const double* p, const double* a, const double* b, const doub
 }
 
 }  // namespace
-
-double orient2d(const double* a, const double* b, const double* c) {
-  const double left = (a[0] - c[0]) * (b[1] - c[1]);
-  const double right = (a[1] - c[1]) * (b[0] - c[0]);
-  const double det = left - right;
-  // Shewchuk's early exits: when the two products differ in sign or one is zero, det has the
-  // exact sign (a product of rounded differences is zero only when a difference is exactly
-  // zero). This catches repeated and axis-aligned points, common in meshes, without expansions.
-  if ((left > 0 && right <= 0) || (left < 0 && right >= 0) || left == 0) return det;
-  const double bound = orient2d_bound * (std::abs(left) + std::abs(right));
-  if (det > bound || -det > bound) return det;
-  return orient2d_exact(a, b, c);
-}
 
 double orient3d(const double* a, const double* b, const double* c, const double* d) {
   // Shewchuk's orient3d(a, b, c, d) is det[a-d; b-d; c-d], the opposite sign of ours.

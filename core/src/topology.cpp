@@ -46,6 +46,9 @@ std::vector<Id> cell_neighbours(const SimplexMesh<Dim>& mesh) {
   for (Id c = 0; c < num_cells; ++c) {
     const auto cv = mesh.cell(c);
     for (int f = 0; f < nv; ++f) {
+      // Set already from the other side: a facet whose search found exactly one other cell
+      // lies in exactly those two, so that cell's search would find this one.
+      if (cell2cell[std::size_t(c) * nv + f] != no_id) continue;
       const auto& local = SimplexNumbering<Dim>::facet[f];
       const Id first = cv[local[0]];
       Id other = no_id;
@@ -63,7 +66,17 @@ std::vector<Id> cell_neighbours(const SimplexMesh<Dim>& mesh) {
         }
       }
       // Exactly two cells on a facet make neighbours (a facet in three cells has none).
-      if (count == 1) cell2cell[std::size_t(c) * nv + f] = other;
+      if (count == 1) {
+        cell2cell[std::size_t(c) * nv + f] = other;
+        // In `other` the facet is opposite its one vertex outside this facet.
+        const auto ov = mesh.cell(other);
+        // (None in a duplicate of this cell: its own search sets it.)
+        for (int g = 0; g < nv; ++g)
+          if (std::find(cv.begin(), cv.end(), ov[g]) == cv.end()) {
+            cell2cell[std::size_t(other) * nv + g] = c;
+            break;
+          }
+      }
     }
   }
   return cell2cell;

@@ -29,6 +29,7 @@
 #include <limits>
 #include <queue>
 #include <sstream>
+#include <tuple>
 #include <type_traits>
 
 namespace aftmesh {
@@ -63,6 +64,7 @@ class Generator {
     const std::size_t vertices = expected_triangles / 2 + front.points.size();
     mesh_.coords.reserve(2 * vertices);
     mesh_.cell2vert.reserve(3 * expected_triangles);
+    neighbours_.reserve(3 * expected_triangles);
     degree_.reserve(vertices);
     first_out_.reserve(vertices);
     slot_of_node_.reserve(vertices);
@@ -110,6 +112,7 @@ class Generator {
         return result;
       }
     result.mesh = std::move(mesh_);
+    result.neighbours = std::move(neighbours_);
     result.stats = stats_;
     return result;
   }
@@ -119,6 +122,7 @@ class Generator {
     Id a, b;
     double length, key;
     Id next_out = no_id;  // the next front side leaving a (a short list per node)
+    Id behind = no_id;    // 3 c + i: the side is side i of triangle c (no_id: the boundary)
     int attempts = 0;
     bool alive = true;
     std::uint32_t stamp = 0;  // of its current heap entry
@@ -145,8 +149,8 @@ class Generator {
       std::vector<double> lengths;
       lengths.reserve(f.sides.size());
       for (const auto& [a, b] : f.sides) lengths.push_back((f.points[b] - f.points[a]).norm());
-      if (lengths.empty()) return Index(lo, hi, 1.0);
       const auto at = lengths.begin() + long(3 * (lengths.size() - 1) / 4);
+      if (lengths.empty()) return Index(lo, hi, 1.0);
       std::nth_element(lengths.begin(), at, lengths.end());
       return Index(lo, hi, *at);
     }
@@ -170,7 +174,7 @@ class Generator {
   }
   Vec point(Id v) const { return mesh_.point(v); }
 
-  void add_side(Id a, Id b) {
+  void add_side(Id a, Id b, Id behind = no_id) {
     // Side ids are reused, which keeps the side arrays and the grid as small as the front.
     Id s;
     if (free_sides_.empty()) {
@@ -182,7 +186,7 @@ class Generator {
     }
     const Vec pa = point(a), pb = point(b);
     const double length = (pb - pa).norm();
-    sides_[s] = {a, b, length, length, first_out_[a], 0, true, ++queued_};
+    sides_[s] = {a, b, length, length, first_out_[a], behind, 0, true, ++queued_};
     first_out_[a] = s;
     side_index_.insert(s, {std::min(pa.x(), pb.x()), std::min(pa.y(), pb.y())},
                        {std::max(pa.x(), pb.x()), std::max(pa.y(), pb.y())});
@@ -222,16 +226,27 @@ class Generator {
 
   // Step 7: store the triangle and update the front (17.3.4, Figure 17.4): a side used twice
   // leaves the front, new sides enter it.
+  // The neighbours are recorded on the way: a side closed by a triangle joins it to the
+  // triangle behind the side.
   void accept(Id s, Id c) {
     const Id a = sides_[s].a, b = sides_[s].b;
-    mesh_.add_cell({a, b, c});
+    const Id t = mesh_.add_cell({a, b, c});
+    neighbours_.resize(3 * std::size_t(t + 1), no_id);
+    auto join = [&](Id behind, int local) {
+      if (behind == no_id) return;
+      neighbours_[3 * std::size_t(t) + local] = behind / 3;
+      neighbours_[behind] = t;
+    };
+    join(sides_[s].behind, 2);  // AB is side 2 of (A, B, C)
     remove_side(s);
-    for (const auto& [u, v] : {std::pair{a, c}, std::pair{c, b}}) {
+    // A-C is side 1 (C, A) reversed, C-B side 0 (B, C) reversed.
+    for (const auto& [u, v, local] : {std::tuple{a, c, 1}, std::tuple{c, b, 0}}) {
       const Id twin = find_side(v, u);
       if (twin != no_id) {
+        join(sides_[twin].behind, local);
         remove_side(twin);
       } else {
-        add_side(u, v);
+        add_side(u, v, 3 * t + Id(local));
       }
     }
   }
@@ -241,6 +256,12 @@ class Generator {
     // The new segment closing a front side (its twin) is no conflict.
     if ((side.a == u && side.b == v) || (side.a == v && side.b == u)) return false;
     const Vec pa = point(side.a), pb = point(side.b);
+    // Disjoint boxes: no contact, without the four orientation tests (the side came from a
+    // search over the whole triangle's box, and most sides miss each of its two new sides).
+    for (int k = 0; k < 2; ++k)
+      if (std::max(pu[k], pv[k]) < std::min(pa[k], pb[k]) ||
+          std::min(pu[k], pv[k]) > std::max(pa[k], pb[k]))
+        return false;
     const auto contact = predicates::segment_segment_2d(pu.data(), pv.data(), pa.data(), pb.data());
     if (contact == predicates::Contact::none) return false;
     const bool shares = side.a == u || side.a == v || side.b == u || side.b == v;
@@ -409,7 +430,8 @@ class Generator {
   const Aft2Options& options_;
   Mesh2 mesh_;
   std::vector<Side> sides_;
-  std::vector<Id> first_out_;  // per node: the first front side leaving it
+  std::vector<Id> neighbours_;  // of the triangles made, as Aft2Result::neighbours
+  std::vector<Id> first_out_;   // per node: the first front side leaving it
   std::vector<int> degree_;
   // Front nodes and front sides, for the searches of steps 2 and 5. Departure: a bucket grid
   // instead of the chapter's ADT (17.4.4) unless the field is strongly graded (see

@@ -31,6 +31,28 @@ std::vector<bool> fixed_vertices(const Mesh2& m, const std::vector<Id>& n) {
   return fixed;
 }
 
+// T at every vertex, evaluated once and updated when vertices move or appear. Departure from
+// 17.3.12, which evaluates T where it is needed (the side's midpoint): T at a side or a cell
+// is the mean of T at its vertices, the linear interpolation the chapter uses between the
+// nodes of a background mesh (17.3.6). Exact for constant fields, second order for smooth
+// ones, and one evaluation per vertex instead of one per look at a side: on square-hole at
+// 1.28e6 triangles the field's point source was evaluated some 10^7 times by the passes below.
+struct VertexTransforms {
+  std::vector<Matrix<2>> t;
+  Id hint = no_id;
+  VertexTransforms(const Mesh2& m, const SizeField<2>& field) { update(m, field, 0); }
+  // Evaluates T at vertices first..end (all of them after smoothing moved them).
+  void update(const Mesh2& m, const SizeField<2>& field, Id first) {
+    t.resize(m.num_verts());
+    for (Id v = first; v < m.num_verts(); ++v) t[v] = field.transformation(m.point(v), &hint);
+  }
+  Matrix<2> side(Id a, Id b) const { return 0.5 * (t[a] + t[b]); }
+  Matrix<2> cell(const Id* v) const { return (t[v[0]] + t[v[1]] + t[v[2]]) / 3; }
+  double length(const Mesh2& m, Id a, Id b) const {
+    return (side(a, b) * (m.point(b) - m.point(a))).norm();
+  }
+};
+
 // Is d strictly inside the circle through a, b, c (counter-clockwise)? Scaled so that the
 // threshold is relative: cocircular points (a square's diagonals) never swap back and forth.
 bool in_circle(const Vec& a, const Vec& b, const Vec& c, const Vec& d) {
@@ -89,7 +111,7 @@ void flip(Mesh2& m, std::vector<Id>& n, Id c, Id d, Id vc, Id va, Id vb, Id vd) 
 
 // Swapping with the neighbours kept up to date. Each interior side is looked at, and the
 // sides around a swap are looked at again (a stack instead of passes over all sides).
-std::size_t swap_with(Mesh2& m, const SizeField<2>& field, std::vector<Id>& n,
+std::size_t swap_with(Mesh2& m, const VertexTransforms& tv, std::vector<Id>& n,
                       std::size_t max_swaps) {
   // Sides as (cell, local side) with cell < neighbour, so each is on the stack once at first.
   std::vector<std::pair<Id, int>> stack;
@@ -97,7 +119,6 @@ std::size_t swap_with(Mesh2& m, const SizeField<2>& field, std::vector<Id>& n,
   for (Id c = m.num_cells(); c-- > 0;)
     for (int i = 3; i-- > 0;)
       if (n[3 * c + i] != no_id && c < n[3 * c + i]) stack.push_back({c, i});
-  Id hint = no_id;
   std::size_t swaps = 0;
   while (!stack.empty() && swaps < max_swaps) {
     const auto [c, i] = stack.back();
@@ -113,7 +134,7 @@ std::size_t swap_with(Mesh2& m, const SizeField<2>& field, std::vector<Id>& n,
     // midpoint). For a convex quadrilateral the diagonal that maximizes the smallest of the six
     // angles is the Delaunay one (Lawson): swap when D lies inside the circle through C, A, B,
     // all mapped by T. One determinant instead of twelve angles.
-    const Matrix<2> t = field.transformation(0.5 * (m.point(va) + m.point(vb)), &hint);
+    const Matrix<2> t = tv.side(va, vb);
     if (!in_circle(t * m.point(vc), t * m.point(va), t * m.point(vb), t * m.point(vd))) continue;
     // New pair: (C, A, D) and (C, D, B), both positively oriented (the quadrilateral convex).
     if (!positive(m, vc, va, vd) || !positive(m, vc, vd, vb)) continue;
@@ -179,11 +200,6 @@ std::size_t smooth_with(Mesh2& m, const std::vector<bool>& fixed, int iterations
   return moves;
 }
 
-// The length of side a-b in the metric: |T (b - a)| with T at its midpoint.
-double metric_length(const SizeField<2>& field, const Vec& a, const Vec& b, Id* hint) {
-  return (field.transformation(0.5 * (a + b), hint) * (b - a)).norm();
-}
-
 // Mean ratio of a triangle in physical space (1: equilateral), for the collapse guard.
 double mean_ratio(const Vec& a, const Vec& b, const Vec& c) {
   return triangle_mean_ratio({a.data(), b.data(), c.data()});
@@ -193,7 +209,7 @@ double mean_ratio(const Vec& a, const Vec& b, const Vec& c) {
 // that lowers the sum of (triangles at a vertex - ideal)^2 over A, B, C, D, the quadrilateral
 // is convex and neither new triangle has a mean ratio in the metric below 0.5. Ideal: 6 at an
 // interior vertex, the boundary angle over 60 degrees at a boundary one. Returns the swaps.
-std::size_t valence_swaps(Mesh2& m, const SizeField<2>& field, std::vector<Id>& n,
+std::size_t valence_swaps(Mesh2& m, const VertexTransforms& tv, std::vector<Id>& n,
                           const std::vector<bool>& fixed) {
   const Id nv = m.num_verts();
   std::vector<int> count(nv, 0);
@@ -215,7 +231,6 @@ std::size_t valence_swaps(Mesh2& m, const SizeField<2>& field, std::vector<Id>& 
     const int d = count[v] + change - ideal[v];
     return d * d;
   };
-  Id hint = no_id;
   std::size_t swaps = 0;
   for (Id c = 0; c < m.num_cells(); ++c)
     for (int i = 0; i < 3; ++i) {
@@ -228,7 +243,7 @@ std::size_t valence_swaps(Mesh2& m, const SizeField<2>& field, std::vector<Id>& 
       const int after = dev(va, -1) + dev(vb, -1) + dev(vc, 1) + dev(vd, 1);
       if (after >= before) continue;
       if (!positive(m, vc, va, vd) || !positive(m, vc, vd, vb)) continue;
-      const Matrix<2> t = field.transformation(0.5 * (m.point(va) + m.point(vb)), &hint);
+      const Matrix<2> t = tv.side(va, vb);
       if (mean_ratio(t * m.point(vc), t * m.point(va), t * m.point(vd)) < 0.5 ||
           mean_ratio(t * m.point(vc), t * m.point(vd), t * m.point(vb)) < 0.5)
         continue;
@@ -242,16 +257,15 @@ std::size_t valence_swaps(Mesh2& m, const SizeField<2>& field, std::vector<Id>& 
 
 // One pass of splitting: interior sides longer than `limit` in the metric, longest first, at
 // their midpoints; a cell takes part in one split per pass. Returns the splits.
-std::size_t split_pass(Mesh2& m, const SizeField<2>& field, double limit, std::vector<Id>& n,
-                       std::vector<bool>& fixed) {
-  Id hint = no_id;
+std::size_t split_pass(Mesh2& m, const SizeField<2>& field, VertexTransforms& tv, double limit,
+                       std::vector<Id>& n, std::vector<bool>& fixed) {
   std::vector<std::tuple<double, Id, int>> longest;
   for (Id c = 0; c < m.num_cells(); ++c)
     for (int i = 0; i < 3; ++i) {
       const Id d = n[3 * c + i];
       if (d == no_id || d < c || m.marker_of_cell(c) != m.marker_of_cell(d)) continue;
-      const double l = metric_length(field, m.point(m.cell2vert[3 * c + (i + 1) % 3]),
-                                     m.point(m.cell2vert[3 * c + (i + 2) % 3]), &hint);
+      const double l =
+          tv.length(m, m.cell2vert[3 * c + (i + 1) % 3], m.cell2vert[3 * c + (i + 2) % 3]);
       if (l > limit) longest.emplace_back(-l, c, i);
     }
   std::sort(longest.begin(), longest.end());
@@ -268,6 +282,7 @@ std::size_t split_pass(Mesh2& m, const SizeField<2>& field, double limit, std::v
     const Id vd = apex(m, d, va, vb);
     const Id p = m.add_vertex(0.5 * (m.point(va) + m.point(vb)));
     fixed.push_back(false);
+    tv.update(m, field, p);
     const int marker = m.marker_of_cell(c);
     const Id n_bc = across(m, n, c, va), n_ca = across(m, n, c, vb);  // d = (D, B, A)
     const Id n_ad = across(m, n, d, vb), n_db = across(m, n, d, va);
@@ -297,15 +312,14 @@ std::size_t split_pass(Mesh2& m, const SizeField<2>& field, double limit, std::v
 // end point is merged into the other end when every triangle left stays positive, no new side
 // is longer than `longest` and no triangle worse than mean ratio 0.3 appears. A vertex takes
 // part in one collapse per pass. Returns the collapses.
-std::size_t collapse_pass(Mesh2& m, const SizeField<2>& field, double limit, double longest,
+std::size_t collapse_pass(Mesh2& m, VertexTransforms& tv, double limit, double longest,
                           std::vector<bool>& fixed) {
-  Id hint = no_id;
   std::vector<std::tuple<double, Id, Id>> shortest;
   for (Id c = 0; c < m.num_cells(); ++c)
     for (int i = 0; i < 3; ++i) {
       const Id a = m.cell2vert[3 * c + i], b = m.cell2vert[3 * c + (i + 1) % 3];
       if (a > b || (fixed[a] && fixed[b])) continue;  // each interior side once
-      const double l = metric_length(field, m.point(a), m.point(b), &hint);
+      const double l = tv.length(m, a, b);
       if (l < limit) shortest.emplace_back(l, a, b);
     }
   if (shortest.empty()) return 0;
@@ -343,7 +357,7 @@ std::size_t collapse_pass(Mesh2& m, const SizeField<2>& field, double limit, dou
       ok = positive(m, t[0], t[1], t[2]) &&
            mean_ratio(m.point(t[0]), m.point(t[1]), m.point(t[2])) > 0.3;
       for (int q = 0; q < 3 && ok; ++q)
-        if (t[q] != k) ok = metric_length(field, m.point(k), m.point(t[q]), &hint) < longest;
+        if (t[q] != k) ok = tv.length(m, k, t[q]) < longest;
     }
     if (!ok) continue;
     for (Id j = vc.offsets[r]; j < vc.offsets[r + 1]; ++j) {
@@ -361,30 +375,36 @@ std::size_t collapse_pass(Mesh2& m, const SizeField<2>& field, double limit, dou
     ++collapses;
   }
   if (collapses == 0) return 0;
-  // Compact: drop dead cells and the vertices no cell uses any more.
-  Mesh2 out;
+  // Compact in place: drop dead cells and the vertices no cell uses any more (the order of
+  // what stays is kept).
   std::vector<Id> renumber(m.num_verts(), no_id);
   std::vector<bool> used(m.num_verts(), false);
   for (Id c = 0; c < m.num_cells(); ++c)
     if (!dead[c])
       for (int q = 0; q < 3; ++q) used[m.cell2vert[3 * c + q]] = true;
   for (Id v : m.facet2vert) used[v] = true;
-  std::vector<bool> kept_fixed;
+  Id kept = 0;
   for (Id v = 0; v < m.num_verts(); ++v)
     if (used[v]) {
-      renumber[v] = out.add_vertex(m.point(v));
-      kept_fixed.push_back(fixed[v]);
+      renumber[v] = kept;
+      for (int k = 0; k < 2; ++k) m.coords[2 * kept + k] = m.coords[2 * v + k];
+      fixed[kept] = fixed[v];
+      tv.t[kept] = tv.t[v];
+      ++kept;
     }
-  fixed = std::move(kept_fixed);
+  m.coords.resize(2 * std::size_t(kept));
+  fixed.resize(kept);
+  tv.t.resize(kept);
+  Id cells = 0;
   for (Id c = 0; c < m.num_cells(); ++c)
-    if (!dead[c])
-      out.add_cell({renumber[m.cell2vert[3 * c]], renumber[m.cell2vert[3 * c + 1]],
-                    renumber[m.cell2vert[3 * c + 2]]},
-                   m.marker_of_cell(c));
-  for (Id f = 0; f < m.num_facets(); ++f)
-    out.add_facet({renumber[m.facet2vert[2 * f]], renumber[m.facet2vert[2 * f + 1]]},
-                  m.facet_marker[f]);
-  m = std::move(out);
+    if (!dead[c]) {
+      for (int q = 0; q < 3; ++q) m.cell2vert[3 * cells + q] = renumber[m.cell2vert[3 * c + q]];
+      if (!m.cell_marker.empty()) m.cell_marker[cells] = m.cell_marker[c];
+      ++cells;
+    }
+  m.cell2vert.resize(3 * std::size_t(cells));
+  if (!m.cell_marker.empty()) m.cell_marker.resize(cells);
+  for (Id& v : m.facet2vert) v = renumber[v];
   return collapses;
 }
 
@@ -392,25 +412,25 @@ std::size_t collapse_pass(Mesh2& m, const SizeField<2>& field, double limit, dou
 
 std::size_t swap_diagonals(Mesh2& m, const SizeField<2>& field, int max_passes) {
   std::vector<Id> n = cell_neighbours(m);
-  return swap_with(m, field, n, std::size_t(std::max(max_passes, 1)) * m.num_cells());
+  const VertexTransforms tv(m, field);
+  return swap_with(m, tv, n, std::size_t(std::max(max_passes, 1)) * m.num_cells());
 }
 
 std::size_t smooth(Mesh2& m, int iterations) {
   return smooth_with(m, fixed_vertices(m, cell_neighbours(m)), iterations);
 }
 
-// The smallest angle of triangle abc mapped by t, in radians; -1 when abc is not positive.
-double smallest_angle(const Matrix<2>& t, const Vec& pa, const Vec& pb, const Vec& pc) {
+namespace {
+
+// sin^2 of the smallest angle of triangle abc mapped by t; -1 when abc is not positive.
+// Monotone in the smallest angle, which is at most 60 degrees: sin = 2 area l_min / (l1 l2 l3)
+// (the smallest angle is opposite the shortest side), so no atan2 and no square root.
+double smallest_angle_sin2(const Matrix<2>& t, const Vec& pa, const Vec& pb, const Vec& pc) {
   const Vec a = t * pa, b = t * pb, c = t * pc;
   const double area2 = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
   if (!(area2 > 0)) return -1;
-  const Vec pts[3] = {a, b, c};
-  double best = std::numbers::pi;
-  for (int i = 0; i < 3; ++i) {
-    const Vec u = pts[(i + 1) % 3] - pts[i], v = pts[(i + 2) % 3] - pts[i];
-    best = std::min(best, std::atan2(u.x() * v.y() - u.y() * v.x(), u.dot(v)));
-  }
-  return best;
+  const double la = (c - b).squaredNorm(), lb = (a - c).squaredNorm(), lc = (b - a).squaredNorm();
+  return area2 * area2 * std::min({la, lb, lc}) / (la * lb * lc);
 }
 
 // Departure from 17.3.12: after the spring smoothing, each interior vertex of a triangle whose
@@ -419,17 +439,13 @@ double smallest_angle(const Matrix<2>& t, const Vec& pa, const Vec& pb, const Ve
 // Spring smoothing puts a vertex at its neighbours' centroid, which next to a vertex of 4 or 8
 // triangles leaves angles under 30 degrees that a better position avoids. A move is kept only
 // when every triangle around stays positive (exact test). Returns the vertices moved.
-std::size_t optimize_worst(Mesh2& m, const SizeField<2>& field, const std::vector<bool>& fixed,
+std::size_t optimize_worst(Mesh2& m, const VertexTransforms& tv, const std::vector<bool>& fixed,
                            double below, int sweeps) {
   const VertexCells vc(m);
-  Id hint = no_id;
   std::vector<Matrix<2>> t(m.num_cells());
   std::vector<bool> bad(m.num_verts(), false);
-  // T at each cell's centroid, once: the moves are small.
-  for (Id c = 0; c < m.num_cells(); ++c) {
-    const Id* v = &m.cell2vert[3 * c];
-    t[c] = field.transformation((m.point(v[0]) + m.point(v[1]) + m.point(v[2])) / 3, &hint);
-  }
+  // T of each cell, once: the moves are small.
+  for (Id c = 0; c < m.num_cells(); ++c) t[c] = tv.cell(&m.cell2vert[3 * c]);
   const double cos_below = std::cos(below);
   auto mark = [&] {  // the vertices of cells with an angle below `below`, by cosines
     std::fill(bad.begin(), bad.end(), false);
@@ -450,14 +466,17 @@ std::size_t optimize_worst(Mesh2& m, const SizeField<2>& field, const std::vecto
     return count;
   };
   auto star_min = [&](Id v) {
-    double worst = std::numbers::pi;
+    double worst = 1;
     for (Id j = vc.offsets[v]; j < vc.offsets[v + 1]; ++j) {
       const Id* w = &m.cell2vert[3 * vc.cells[j]];
-      worst = std::min(worst,
-                       smallest_angle(t[vc.cells[j]], m.point(w[0]), m.point(w[1]), m.point(w[2])));
+      worst = std::min(
+          worst, smallest_angle_sin2(t[vc.cells[j]], m.point(w[0]), m.point(w[1]), m.point(w[2])));
     }
     return worst;
   };
+  Vec directions[8];
+  for (int d = 0; d < 8; ++d)
+    directions[d] = Vec(std::cos(d * std::numbers::pi / 4), std::sin(d * std::numbers::pi / 4));
   std::size_t moved = 0;
   for (int sweep = 0; sweep < sweeps; ++sweep) {
     if (mark() == 0) break;
@@ -473,11 +492,10 @@ std::size_t optimize_worst(Mesh2& m, const SizeField<2>& field, const std::vecto
       Vec at = start;
       for (int it = 0; it < 40 && step > 1e-4 * length; ++it) {
         bool better = false;
-        for (int d = 0; d < 8; ++d) {
-          const double a = d * std::numbers::pi / 4;
-          m.point(v) = at + step * Vec(std::cos(a), std::sin(a));
+        for (const Vec& d : directions) {
+          m.point(v) = at + step * d;
           const double q = star_min(v);
-          if (q > best + 1e-9) {
+          if (q - best > 1e-9 * std::abs(best)) {
             best = q;
             at = m.point(v);
             better = true;
@@ -498,23 +516,28 @@ std::size_t optimize_worst(Mesh2& m, const SizeField<2>& field, const std::vecto
   return moved;
 }
 
-ImproveStats improve_mesh_2d(Mesh2& m, const SizeField<2>& field) {
+}  // namespace
+
+ImproveStats improve_mesh_2d(Mesh2& m, const SizeField<2>& field, std::vector<Id> neighbours) {
   ImproveStats stats;
   // The neighbours, kept up to date by swaps and splits; rebuilt after collapses.
-  std::vector<Id> n = cell_neighbours(m);
+  std::vector<Id> n = neighbours.size() == 3 * std::size_t(m.num_cells()) ? std::move(neighbours)
+                                                                          : cell_neighbours(m);
   // The vertices that never move: the boundary, which no operation below changes.
   std::vector<bool> fixed = fixed_vertices(m, n);
+  VertexTransforms tv(m, field);
   // 17.3.12: diagonal swapping, then spring smoothing, in rounds, then swapping once more.
   auto improve = [&](int rounds) {
     const std::size_t max_swaps = 8 * std::size_t(m.num_cells());
     for (int round = 0; round < rounds; ++round) {
       // Departure: swaps towards regular valences first (the max-min angle rule alone leaves
       // the vertices of 4 and 8 triangles that the fronts make where they meet).
-      stats.swaps += valence_swaps(m, field, n, fixed);
-      stats.swaps += swap_with(m, field, n, max_swaps);
+      stats.swaps += valence_swaps(m, tv, n, fixed);
+      stats.swaps += swap_with(m, tv, n, max_swaps);
       stats.moves += smooth_with(m, fixed, 3);
+      tv.update(m, field, 0);
     }
-    stats.swaps += swap_with(m, field, n, max_swaps);
+    stats.swaps += swap_with(m, tv, n, max_swaps);
   };
   improve(1);
   // Departure from 17.3.12: sides still far outside [1/sqrt2, sqrt2] in the metric after
@@ -524,27 +547,31 @@ ImproveStats improve_mesh_2d(Mesh2& m, const SizeField<2>& field) {
   // sqrt2 would fall out of the band at the other end (measured on the square before the
   // change of node_radius in aft2d.cpp: 98.4% of the sides in the band splitting at sqrt2,
   // 99.2% at 1.5).
+  // Splits first: they keep the neighbours up to date, collapses compact the mesh (and the
+  // neighbours are rebuilt only if another round needs them).
   std::size_t changes = 0;
   for (int pass = 0; pass < 4; ++pass) {
-    const std::size_t c = collapse_pass(m, field, std::sqrt(0.5), std::sqrt(2.0), fixed);
-    changes += c;
-    stats.collapses += c;
-    if (c == 0) break;
-  }
-  if (changes > 0) n = cell_neighbours(m);
-  for (int pass = 0; pass < 4; ++pass) {
-    const std::size_t c = split_pass(m, field, 1.5, n, fixed);
+    const std::size_t c = split_pass(m, field, tv, 1.5, n, fixed);
     changes += c;
     stats.splits += c;
     if (c == 0) break;
   }
-  // A handful of changes (the usual case now) is left to the local optimization below rather
-  // than another round over the whole mesh.
-  if (changes > m.num_cells() / 1000) improve(1);
+  std::size_t collapses = 0;
+  for (int pass = 0; pass < 4; ++pass) {
+    const std::size_t c = collapse_pass(m, tv, std::sqrt(0.5), std::sqrt(2.0), fixed);
+    collapses += c;
+    if (c == 0) break;
+  }
+  stats.collapses += collapses;
+  changes += collapses;
+  if (changes > m.num_cells() / 1000) {
+    if (collapses > 0) n = cell_neighbours(m);
+    improve(1);
+  }
   // Before node_radius (aft2d.cpp), this raised the smallest angle on the square at H = 0.01
   // from 27.2 to 37.6 degrees, at a cost of 0.0007 in the mean radius ratio (maximizing the
   // star's smallest mean ratio instead lowered both).
-  stats.moves += optimize_worst(m, field, fixed, 40.0 * std::numbers::pi / 180, 3);
+  stats.moves += optimize_worst(m, tv, fixed, 40.0 * std::numbers::pi / 180, 3);
   return stats;
 }
 

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 #include <aftmesh/core/error.hpp>
+#include <aftmesh/core/topology.hpp>
 #include <aftmesh/core/validation.hpp>
 #include <aftmesh/remesh/aft2d.hpp>
 #include <aftmesh/remesh/domain2d.hpp>
@@ -42,8 +43,11 @@ Meshed mesh_domain(const json& spec, bool improve = true) {
   Meshed m;
   m.boundary = discretize_boundary(d, *d.spacing);
   m.result = advance_front_2d(m.boundary.front, *d.spacing);
-  if (improve && m.result.status == Aft2Result::Status::done)
-    improve_mesh_2d(m.result.mesh, *d.spacing);
+  if (m.result.status == Aft2Result::Status::done) {
+    // The neighbours the front records are those of the finished mesh.
+    EXPECT_EQ(m.result.neighbours, cell_neighbours(m.result.mesh));
+    if (improve) improve_mesh_2d(m.result.mesh, *d.spacing, std::move(m.result.neighbours));
+  }
   return m;
 }
 

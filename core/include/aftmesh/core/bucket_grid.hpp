@@ -63,7 +63,7 @@ class BucketGrid {
         e = static_cast<Id>(entries_.size());
         entries_.emplace_back();
       }
-      entries_[e] = {object, head_[c]};
+      entries_[e] = {object, head_[c], min, max};
       head_[c] = e;
     });
     ++size_;
@@ -96,25 +96,22 @@ class BucketGrid {
       last[k] = index(tmax[k], k);
       if (first[k] > last[k]) return;  // an empty (or NaN) target
     }
-    std::array<long, Dim> at = first;
-    for (;;) {
+    for_each_index(first, last, [&](const std::array<long, Dim>& at) {
       for (Id e = head_[flat(at)]; e != no_id; e = entries_[e].next) {
-        const Id id = entries_[e].object;
-        const Object& o = objects_[id];
-        bool reference = true, overlaps = true;
-        for (int k = 0; k < Dim; ++k) {
-          reference = reference && std::max(o.first[k], first[k]) == at[k];
-          overlaps = overlaps && o.min[k] <= tmax[k] && o.max[k] >= tmin[k];
-        }
-        if (reference && overlaps) visit(id);
+        // The box is in the entry: no look-up of the object (a cache miss per entry).
+        const Entry& en = entries_[e];
+        bool overlaps = true;
+        for (int k = 0; k < Dim; ++k)
+          overlaps = overlaps && en.min[k] <= tmax[k] && en.max[k] >= tmin[k];
+        if (!overlaps) continue;
+        // Reported from one cell: the one holding the lower corner of the overlap of the box
+        // and the query.
+        bool reference = true;
+        for (int k = 0; k < Dim; ++k)
+          reference = reference && std::max(index(en.min[k], k), first[k]) == at[k];
+        if (reference) visit(en.object);
       }
-      int k = 0;
-      while (k < Dim && ++at[k] > last[k]) {
-        at[k] = first[k];
-        ++k;
-      }
-      if (k == Dim) break;
-    }
+    });
   }
 
  private:
@@ -135,6 +132,20 @@ class BucketGrid {
     return c;
   }
   template <class F>
+  static void for_each_index(const std::array<long, Dim>& first, const std::array<long, Dim>& last,
+                             F&& f) {
+    std::array<long, Dim> at = first;
+    for (;;) {
+      f(at);
+      int k = 0;
+      while (k < Dim && ++at[k] > last[k]) {
+        at[k] = first[k];
+        ++k;
+      }
+      if (k == Dim) break;
+    }
+  }
+  template <class F>
   void for_cells(const std::array<long, Dim>& first, const std::array<long, Dim>& last, F&& f) {
     std::array<long, Dim> at = first;
     for (;;) {
@@ -153,9 +164,12 @@ class BucketGrid {
   std::array<long, Dim> n_{};
   // Each bucket is a singly linked list of entries in one pool, with a free list: buckets
   // cost 4 bytes and inserting allocates nothing once the pool has grown (a vector per
-  // bucket made a malloc on most first inserts and kept its capacity).
+  // bucket made a malloc on most first inserts and kept its capacity). Each entry holds a copy
+  // of its box, so a query tests it without reading the object's record: on square-hole at
+  // 3e5 triangles this took a third of the front's L1 misses (cachegrind: 31 -> 20 million).
   struct Entry {
     Id object = no_id, next = no_id;
+    Vec min{}, max{};
   };
   std::vector<Id> head_;
   std::vector<Entry> entries_;

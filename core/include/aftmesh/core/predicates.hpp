@@ -8,12 +8,33 @@
 // combination of orientation signs and exact coordinate comparisons, so it is exact as well.
 // Inputs must be finite and well inside the double range (no overflow in products).
 #include <array>
+#include <cmath>
 
 namespace aftmesh::predicates {
 
+namespace detail {
+// The determinant of orient2d by floating-point expansions (exact sign).
+double orient2d_exact(const double* a, const double* b, const double* c);
+inline constexpr double unit_roundoff = 0x1p-53;
+inline constexpr double orient2d_bound = (3.0 + 16.0 * unit_roundoff) * unit_roundoff;
+}  // namespace detail
+
 // > 0 when a, b, c turn counter-clockwise, < 0 clockwise, 0 exactly when collinear.
-// The magnitude approximates twice the signed area; the sign is exact.
-double orient2d(const double* a, const double* b, const double* c);
+// The magnitude approximates twice the signed area; the sign is exact. Inline: the generators
+// and the improvement call it some 10^7 times per 10^6 triangles, nearly always decided by the
+// floating-point filter.
+inline double orient2d(const double* a, const double* b, const double* c) {
+  const double left = (a[0] - c[0]) * (b[1] - c[1]);
+  const double right = (a[1] - c[1]) * (b[0] - c[0]);
+  const double det = left - right;
+  // Shewchuk's early exits: when the two products differ in sign or one is zero, det has the
+  // exact sign (a product of rounded differences is zero only when a difference is exactly
+  // zero). This catches repeated and axis-aligned points, common in meshes, without expansions.
+  if ((left > 0 && right <= 0) || (left < 0 && right >= 0) || left == 0) return det;
+  const double bound = detail::orient2d_bound * (std::abs(left) + std::abs(right));
+  if (det > bound || -det > bound) return det;
+  return detail::orient2d_exact(a, b, c);
+}
 
 // > 0 when d lies on the side of plane (a, b, c) that (b-a)x(c-a) points to, i.e. when the
 // tetrahedron (a, b, c, d) is positively oriented; 0 exactly when coplanar. The magnitude

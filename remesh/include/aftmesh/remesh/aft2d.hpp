@@ -36,7 +36,11 @@ struct Aft2Stats {
 struct Aft2Result {
   enum class Status { done, stalled };
   Status status = Status::done;
-  Mesh2 mesh;           // triangles made so far; boundary facets = the input sides
+  Mesh2 mesh;  // triangles made so far; boundary facets = the input sides
+  // The neighbours of the triangles as cell_neighbours (core/topology.hpp) gives them: the
+  // triangle across the side opposite vertex i of triangle c is neighbours[3 c + i] (no_id on
+  // the boundary). Recorded as the front closes sides, for improve_mesh_2d.
+  std::vector<Id> neighbours;
   std::string message;  // where and why, when stalled
   Aft2Stats stats;
 };

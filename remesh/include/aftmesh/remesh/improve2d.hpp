@@ -10,9 +10,9 @@ namespace aftmesh {
 
 // For each interior side AB shared by ABC and ADB, replace it by CD when the quadrilateral is
 // convex and the smallest angle of the new pair is larger than that of the old pair, angles
-// measured in the metric (T at the side's midpoint). The sides around a swap are looked at
-// again until none swaps, at most max_passes times the number of cells swaps in all. Returns
-// the number of swaps.
+// measured in the metric (T at the side: the mean of T at its two vertices). The sides around a
+// swap are looked at again until none swaps, at most max_passes times the number of cells swaps in
+// all. Returns the number of swaps.
 std::size_t swap_diagonals(Mesh2& mesh, const SizeField<2>& field, int max_passes = 8);
 
 // Spring smoothing: each interior vertex moves to the centroid of its neighbours, iterations
@@ -27,6 +27,8 @@ std::size_t smooth(Mesh2& mesh, int iterations = 4);
 struct ImproveStats {
   std::size_t swaps = 0, moves = 0, splits = 0, collapses = 0;
 };
-ImproveStats improve_mesh_2d(Mesh2& mesh, const SizeField<2>& field);
+// neighbours: cell_neighbours(mesh) if the caller has them (Aft2Result::neighbours), else empty.
+ImproveStats improve_mesh_2d(Mesh2& mesh, const SizeField<2>& field,
+                             std::vector<Id> neighbours = {});
 
 }  // namespace aftmesh
