@@ -1,0 +1,315 @@
+// h5::File (solver_io/src/hdf5_file.hpp): round trips of each type, and each check of read<T>
+// on files made with the raw HDF5 API.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <aftmesh/core/error.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "hdf5_file.hpp"
+
+namespace aftmesh {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Hdf5FileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("aftmesh_hdf5_file_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  // The message of the InputError that `f` throws ("" and a test failure if none).
+  template <class F>
+  static std::string input_error(F&& f) {
+    try {
+      f();
+    } catch (const InputError& e) {
+      return e.message();
+    }
+    ADD_FAILURE() << "no InputError";
+    return "";
+  }
+
+  fs::path dir_;
+};
+
+// A file made with plain HDF5 calls, as a solver would write it.
+class RawFile {
+ public:
+  explicit RawFile(const std::string& path)
+      : id_(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT)) {}
+  ~RawFile() { H5Fclose(id_); }
+  RawFile(const RawFile&) = delete;
+  RawFile& operator=(const RawFile&) = delete;
+  // A dataset of `file_type` written from `memory_type` data, at the root.
+  void dataset(const char* name, hid_t file_type, hid_t memory_type, const void* data,
+               std::vector<hsize_t> dims) {
+    const hid_t space = H5Screate_simple(int(dims.size()), dims.data(), nullptr);
+    const hid_t d = H5Dcreate2(id_, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Dwrite(d, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+    H5Dclose(d);
+    H5Sclose(space);
+  }
+  hid_t id() const { return id_; }
+
+ private:
+  hid_t id_;
+};
+
+TEST_F(Hdf5FileTest, RoundTripOfEachTypeAndAttributes) {
+  const std::vector<double> x = {0.1,     -2.5e300, 3, std::numeric_limits<double>::denorm_min(),
+                                 1.0 / 3, -0.0};
+  const std::vector<std::int64_t> i64 = {
+      0, -1, std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::min(),
+      7, 8};
+  const std::vector<std::int32_t> i32 = {1, 2, -3, std::numeric_limits<std::int32_t>::max()};
+  {
+    h5::File out = h5::File::create(path("a.h5"), path("a.h5"));
+    out.write("/Mesh/coordinates", x.data(), {3, 2});
+    out.write("/Mesh/cells", i64.data(), {2, 3});
+    out.write("/Deep/er/markers", i32.data(), {4});
+    out.create_group("/Fields/Vertex");
+    out.write_int_attribute("/", "version", 1);
+    out.write_string_attribute("/", "format", "aftmesh");
+    out.write_string_attribute("/Mesh/coordinates", "kind", "vector");
+    out.close();
+  }
+  const h5::File in = h5::File::open(path("a.h5"));
+  const h5::Array<double> rx = in.read<double>("/Mesh/coordinates", 2);
+  EXPECT_EQ(rx.dims, (std::vector<hsize_t>{3, 2}));
+  EXPECT_EQ(rx.rows(), 3u);
+  EXPECT_EQ(rx.cols(), 2u);
+  ASSERT_EQ(rx.data.size(), x.size());
+  for (std::size_t i = 0; i < x.size(); ++i)
+    EXPECT_EQ(std::signbit(rx.data[i]), std::signbit(x[i])) << i;
+  EXPECT_EQ(rx.data, x);  // bit-exact (no NaN here, so == is bitwise up to -0)
+  EXPECT_EQ(in.read<std::int64_t>("/Mesh/cells", 2).data, i64);
+  const h5::Array<std::int32_t> m = in.read<std::int32_t>("/Deep/er/markers", 1);
+  EXPECT_EQ(m.data, i32);
+  EXPECT_EQ(m.rows(), 4u);
+  EXPECT_EQ(m.cols(), 1u);
+  // Integers widen to doubles and to int64.
+  EXPECT_EQ(in.read<double>("/Deep/er/markers", 1).data,
+            (std::vector<double>{1, 2, -3, 2147483647}));
+  EXPECT_EQ(in.read<std::int64_t>("/Deep/er/markers", 1).data.size(), 4u);
+  // A (n) dataset read as (n, 1).
+  const h5::Array<std::int32_t> m2 = in.read<std::int32_t>("/Deep/er/markers", 2, true);
+  EXPECT_EQ(m2.dims, (std::vector<hsize_t>{4, 1}));
+
+  EXPECT_TRUE(in.exists("/"));
+  EXPECT_TRUE(in.exists("/Mesh"));
+  EXPECT_TRUE(in.exists("/Mesh/cells"));
+  EXPECT_TRUE(in.exists("/Fields/Vertex"));
+  EXPECT_FALSE(in.exists("/Mesh/nothing"));
+  EXPECT_FALSE(in.exists("/Nothing/at/all"));
+  EXPECT_FALSE(in.exists("/Mesh/cells/below"));  // below a dataset
+  EXPECT_TRUE(in.is_group("/Mesh"));
+  EXPECT_FALSE(in.is_group("/Mesh/cells"));
+  EXPECT_FALSE(in.is_group("/Nothing"));
+  EXPECT_EQ(in.members("/Mesh"), (std::vector<std::string>{"cells", "coordinates"}));
+  EXPECT_TRUE(in.members("/Fields/Vertex").empty());
+  EXPECT_TRUE(in.members("/Nothing").empty());
+
+  EXPECT_TRUE(in.has_attribute("/", "version"));
+  EXPECT_FALSE(in.has_attribute("/", "nothing"));
+  EXPECT_FALSE(in.has_attribute("/Nothing", "version"));
+  EXPECT_EQ(in.read_int_attribute("/", "version"), 1);
+  EXPECT_EQ(in.read_string_attribute("/", "format"), "aftmesh");
+  EXPECT_EQ(in.read_string_attribute("/Mesh/coordinates", "kind"), "vector");
+  EXPECT_EQ(input_error([&] { in.read_int_attribute("/", "format"); }),
+            path("a.h5") + ":attribute format: expected one integer");
+  EXPECT_EQ(input_error([&] { in.read_string_attribute("/", "version"); }),
+            path("a.h5") + ":attribute version: expected a string");
+  EXPECT_EQ(input_error([&] { in.read_int_attribute("/Mesh", "dimension"); }),
+            path("a.h5") + ":/Mesh attribute dimension: missing attribute");
+}
+
+TEST_F(Hdf5FileTest, EmptyDatasets) {
+  {
+    h5::File out = h5::File::create(path("e.h5"), "e.h5");
+    out.write<std::int64_t>("/facets", nullptr, {0, 2});
+    out.write<double>("/values", nullptr, {0});
+    out.close();
+  }
+  const h5::File in = h5::File::open(path("e.h5"));
+  const h5::Array<std::int64_t> f = in.read<std::int64_t>("/facets", 2);
+  EXPECT_EQ(f.dims, (std::vector<hsize_t>{0, 2}));
+  EXPECT_TRUE(f.data.empty());
+  EXPECT_TRUE(in.read<double>("/values", 1).data.empty());
+}
+
+TEST_F(Hdf5FileTest, LargeDatasetsAreChunkedAndCompressedSmallOnesNot) {
+  const std::size_t n = 300000;  // 300000 x 2 doubles = 4.8 MB
+  std::vector<double> x(2 * n);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::sin(double(i));
+  const std::vector<double> small = {1, 2, 3};
+  {
+    h5::File out = h5::File::create(path("c.h5"), "c.h5");
+    out.write("/big", x.data(), {n, 2});
+    out.write("/small", small.data(), {3});
+    out.close();
+  }
+  const hid_t f = H5Fopen(path("c.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t big = H5Dopen2(f, "/big", H5P_DEFAULT);
+  const hid_t dcpl = H5Dget_create_plist(big);
+  EXPECT_EQ(H5Pget_layout(dcpl), H5D_CHUNKED);
+  hsize_t chunk[2] = {0, 0};
+  EXPECT_EQ(H5Pget_chunk(dcpl, 2, chunk), 2);
+  EXPECT_EQ(chunk[1], 2u);
+  EXPECT_GT(chunk[0], 1000u);
+  EXPECT_LT(chunk[0], n);
+  bool deflate = false;
+  for (int i = 0; i < H5Pget_nfilters(dcpl); ++i) {
+    unsigned flags = 0, values[4];
+    std::size_t nvalues = 4;
+    char name[64];
+    unsigned config = 0;
+    if (H5Pget_filter2(dcpl, unsigned(i), &flags, &nvalues, values, sizeof name, name, &config) ==
+        H5Z_FILTER_DEFLATE)
+      deflate = true;
+  }
+  EXPECT_TRUE(deflate);
+  H5Pclose(dcpl);
+  H5Dclose(big);
+  const hid_t sm = H5Dopen2(f, "/small", H5P_DEFAULT);
+  const hid_t sdcpl = H5Dget_create_plist(sm);
+  EXPECT_NE(H5Pget_layout(sdcpl), H5D_CHUNKED);
+  H5Pclose(sdcpl);
+  H5Dclose(sm);
+  H5Fclose(f);
+  EXPECT_EQ(h5::File::open(path("c.h5")).read<double>("/big", 2).data, x);
+}
+
+TEST_F(Hdf5FileTest, RankErrors) {
+  const std::vector<double> x = {1, 2, 3, 4, 5, 6};
+  {
+    RawFile f(path("r.h5"));
+    f.dataset("x2", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, x.data(), {3, 2});
+    f.dataset("x1", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, x.data(), {6});
+    f.dataset("x3", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, x.data(), {1, 3, 2});
+  }
+  const h5::File in = h5::File::open(path("r.h5"));
+  const std::string p = path("r.h5");
+  EXPECT_EQ(input_error([&] { in.read<double>("/x2", 1); }),
+            p + ":/x2: expected a rank-1 dataset, found rank 2");
+  EXPECT_EQ(input_error([&] { in.read<double>("/x1", 2); }),
+            p + ":/x1: expected a rank-2 dataset, found rank 1");
+  EXPECT_EQ(input_error([&] { in.read<double>("/x3", 2, true); }),
+            p + ":/x3: expected a rank-2 dataset, found rank 3");
+  EXPECT_EQ(in.read<double>("/x1", 2, true).dims, (std::vector<hsize_t>{6, 1}));
+}
+
+TEST_F(Hdf5FileTest, MissingDatasetAndGroup) {
+  {
+    h5::File out = h5::File::create(path("m.h5"), "m.h5");
+    out.create_group("/Mesh");
+    out.close();
+  }
+  const h5::File in = h5::File::open(path("m.h5"));
+  const std::string p = path("m.h5");
+  EXPECT_EQ(input_error([&] { in.read<double>("/Mesh/coordinates", 2); }),
+            p + ":/Mesh/coordinates: missing dataset");
+  EXPECT_EQ(input_error([&] { in.read<double>("/Nothing/coordinates", 2); }),
+            p + ":/Nothing/coordinates: missing dataset");
+  EXPECT_EQ(input_error([&] { in.read<double>("/Mesh", 2); }), p + ":/Mesh: not a dataset");
+}
+
+TEST_F(Hdf5FileTest, NanAndInfAreRejected) {
+  const std::vector<double> x = {0, 1, 2, std::nan(""), 4, 5};
+  const std::vector<float> y = {0, 1, 2, 3, std::numeric_limits<float>::infinity(), 5};
+  {
+    RawFile f(path("n.h5"));
+    f.dataset("x", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, x.data(), {3, 2});
+    f.dataset("y", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, y.data(), {3, 2});
+  }
+  const h5::File in = h5::File::open(path("n.h5"));
+  const std::string p = path("n.h5");
+  EXPECT_EQ(input_error([&] { in.read<double>("/x", 2); }), p + ":/x: NaN at row 1, column 1");
+  EXPECT_EQ(input_error([&] { in.read<double>("/y", 2); }), p + ":/y: Inf at row 2, column 0");
+}
+
+TEST_F(Hdf5FileTest, TypeChecks) {
+  const std::vector<double> x = {0.5, 1};
+  const std::vector<float> xf = {0.5f, 1};
+  const std::vector<std::int64_t> big = {1, std::int64_t(1) << 40};
+  const std::vector<std::uint8_t> bytes = {1, 2};
+  {
+    RawFile f(path("t.h5"));
+    f.dataset("x", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, x.data(), {2});
+    f.dataset("xf", H5T_IEEE_F32BE, H5T_NATIVE_FLOAT, xf.data(), {2});  // big-endian float32
+    f.dataset("big", H5T_STD_I64BE, H5T_NATIVE_INT64, big.data(), {2});
+    f.dataset("bytes", H5T_STD_U8LE, H5T_NATIVE_UINT8, bytes.data(), {2});
+    const hid_t str = H5Tcopy(H5T_C_S1);
+    H5Tset_size(str, 4);
+    const char text[] = "abcdefgh";
+    f.dataset("text", str, str, text, {2});
+    H5Tclose(str);
+  }
+  const h5::File in = h5::File::open(path("t.h5"));
+  const std::string p = path("t.h5");
+  EXPECT_EQ(input_error([&] { in.read<std::int64_t>("/x", 1); }),
+            p + ":/x: expected integers, found floating-point data");
+  EXPECT_EQ(input_error([&] { in.read<double>("/text", 1); }),
+            p + ":/text: expected numbers, found string data");
+  EXPECT_EQ(input_error([&] { in.read<std::int32_t>("/text", 1); }),
+            p + ":/text: expected integers, found string data");
+  EXPECT_EQ(input_error([&] { in.read<std::int32_t>("/big", 1); }),
+            p + ":/big: value 1099511627776 at row 1 out of range");
+  EXPECT_EQ(in.read<std::int64_t>("/big", 1).data, big);
+  EXPECT_EQ(in.read<double>("/xf", 1).data, x);
+  EXPECT_EQ(in.read<std::int32_t>("/bytes", 1).data, (std::vector<std::int32_t>{1, 2}));
+}
+
+TEST_F(Hdf5FileTest, MissingNotHdf5AndTruncatedFiles) {
+  const std::string missing = path("missing.h5");
+  EXPECT_EQ(input_error([&] { h5::File::open(missing); }), missing + ": no such file");
+  const std::string text = path("text.h5");
+  std::ofstream(text) << "MeshVersionFormatted 2\nDimension 2\n";
+  EXPECT_EQ(input_error([&] { h5::File::open(text); }), text + ": not an HDF5 file (or truncated)");
+  const std::string empty = path("empty.h5");
+  std::ofstream(empty).close();
+  EXPECT_EQ(input_error([&] { h5::File::open(empty); }),
+            empty + ": not an HDF5 file (or truncated)");
+  const std::string dir = path("folder.h5");
+  fs::create_directories(dir);
+  EXPECT_NE(input_error([&] { h5::File::open(dir); }), "");
+
+  // A file cut in half: the superblock is intact, the data is not.
+  const std::string whole = path("whole.h5");
+  std::vector<double> x(100000);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = double(i);
+  {
+    h5::File out = h5::File::create(whole, whole);
+    out.write("/Mesh/coordinates", x.data(), {50000, 2});
+    out.close();
+  }
+  const std::string cut = path("cut.h5");
+  fs::copy_file(whole, cut);
+  fs::resize_file(cut, fs::file_size(whole) / 2);
+  const std::string message = input_error([&] {
+    const h5::File in = h5::File::open(cut);
+    in.read<double>("/Mesh/coordinates", 2);
+  });
+  EXPECT_EQ(message.rfind(cut + ":", 0), 0u) << message;
+  EXPECT_NE(message.find("truncated"), std::string::npos) << message;
+}
+
+TEST_F(Hdf5FileTest, CreateInAMissingFolderIsAWorkError) {
+  EXPECT_THROW(h5::File::create(path("no/such/folder/x.h5"), "x.h5"), WorkError);
+}
+
+}  // namespace
+}  // namespace aftmesh
