@@ -1,6 +1,6 @@
 # aftmesh::solver_io — mesh and solution files. The only module that includes hdf5.h or
 # cgnslib.h (HDF5, XDMF and CGNS land with #5; Medit, Gmsh .msh and VTK .vtu now).
 aftmesh_add_module(solver_io
-  SOURCES src/atomic_file.cpp src/gmsh.cpp src/hdf5_file.cpp src/medit.cpp src/mesh_file.cpp src/vtu.cpp
+  SOURCES src/atomic_file.cpp src/gmsh.cpp src/hdf5_file.cpp src/hdf5_mesh.cpp src/medit.cpp src/mesh_file.cpp src/vtu.cpp
   PUBLIC_DEPS aftmesh::core
   PRIVATE_DEPS HDF5::HDF5)

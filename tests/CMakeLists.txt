@@ -19,7 +19,7 @@ aftmesh_add_test(metric_tests metric metric/mesh_parameters_test.cpp
 aftmesh_add_test(remesh_tests remesh remesh/quality_test.cpp remesh/aft2d_test.cpp)
 target_compile_definitions(remesh_tests PRIVATE AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
 aftmesh_add_test(solver_io_tests solver_io solver_io/medit_test.cpp solver_io/gmsh_test.cpp solver_io/vtu_test.cpp
-  solver_io/hdf5_file_test.cpp)
+  solver_io/hdf5_file_test.cpp solver_io/hdf5_mesh_test.cpp)
 # The HDF5 tests use solver_io's internal h5::File (solver_io/src) and make fixtures with the
 # raw HDF5 API.
 target_link_libraries(solver_io_tests PRIVATE HDF5::HDF5)
@@ -67,6 +67,29 @@ else()
 endif()
 set_tests_properties(solver_io.meshio_check PROPERTIES LABELS solver_io TIMEOUT 120
   SKIP_RETURN_CODE 77 SKIP_REGULAR_EXPRESSION "meshio_check: SKIP")
+
+# The native HDF5 format (hdf5_mesh.hpp): hdf5_sample writes meshes with every field kind and
+# reads any mesh file; hdf5_meshio_check.py checks that meshio reads our .xdmf files (and
+# dolfinx, where installed, reads the mesh), hdf5_h5py_example.py that the h5py example of
+# docs/hdf5_format.md writes a file we read. Both skip (exit 77) without h5py or meshio; they
+# need the Debian python3 (python3-h5py, python3-meshio), found as meshio_python above.
+add_executable(hdf5_sample solver_io/hdf5_sample.cpp)
+target_link_libraries(hdf5_sample PRIVATE aftmesh::solver_io)
+target_include_directories(hdf5_sample PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+aftmesh_set_warnings(hdf5_sample)
+add_dependencies(solver_io_tests hdf5_sample)
+foreach(check hdf5_meshio_check hdf5_h5py_example)
+  if(meshio_python)
+    add_test(NAME solver_io.${check} COMMAND ${meshio_python}
+      ${CMAKE_CURRENT_SOURCE_DIR}/solver_io/${check}.py $<TARGET_FILE:hdf5_sample>
+      ${CMAKE_CURRENT_BINARY_DIR}/${check})
+  else()
+    add_test(NAME solver_io.${check}
+      COMMAND ${CMAKE_COMMAND} -E echo "${check}: SKIP: python3 not found")
+  endif()
+  set_tests_properties(solver_io.${check} PROPERTIES LABELS solver_io TIMEOUT 180
+    SKIP_RETURN_CODE 77 SKIP_REGULAR_EXPRESSION "${check}: SKIP")
+endforeach()
 
 add_executable(cli_tests app/cli_test.cpp app/cases_test.cpp)
 target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)

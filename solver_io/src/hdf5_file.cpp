@@ -209,9 +209,13 @@ std::string File::read_string_attribute(const std::string& object, const std::st
   Handle space(H5Aget_space(a.get()), H5Sclose);
   if (H5Tget_class(type.get()) != H5T_STRING || H5Sget_simple_extent_npoints(space.get()) != 1)
     throw InputError(shown_, place, "expected a string");
+  // The memory type takes the file's character set: HDF5 does not convert between ASCII and
+  // UTF-8 (h5py writes UTF-8 variable-length strings).
+  const H5T_cset_t cset = H5Tget_cset(type.get());
   if (H5Tis_variable_str(type.get()) > 0) {
     Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem.get(), H5T_VARIABLE);
+    H5Tset_cset(mem.get(), cset);
     char* s = nullptr;
     if (H5Aread(a.get(), mem.get(), &s) < 0 || !s) throw InputError(shown_, place, "unreadable");
     std::string v(s);
@@ -222,6 +226,7 @@ std::string File::read_string_attribute(const std::string& object, const std::st
   std::string v(n, '\0');
   Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(mem.get(), n);
+  H5Tset_cset(mem.get(), cset);
   if (H5Aread(a.get(), mem.get(), v.data()) < 0) throw InputError(shown_, place, "unreadable");
   v.resize(std::min(v.find('\0'), v.size()));
   while (!v.empty() && v.back() == ' ') v.pop_back();  // Fortran's space padding
@@ -257,7 +262,10 @@ void File::write(const std::string& name, const T* data, const std::vector<hsize
 void File::create_group(const std::string& name) {
   if (exists(name)) return;
   const Handle lcpl = link_creation_list();
-  Handle g(H5Gcreate2(file_.get(), name.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  // Members listed in creation order (members()), so that fields read back in written order.
+  Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
+  H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  Handle g(H5Gcreate2(file_.get(), name.c_str(), lcpl.get(), gcpl.get(), H5P_DEFAULT), H5Gclose);
   if (!g.valid()) throw WorkError(shown_ + ": cannot create group " + name + ": " + hdf5_reason());
 }
 

@@ -102,6 +102,7 @@ class File {
   // compress_above_bytes. T is double, std::int64_t or std::int32_t. WorkError on failure.
   template <class T>
   void write(const std::string& name, const T* data, const std::vector<hsize_t>& dims);
+  // Creates a group (and the groups above it) that tracks the creation order of its members.
   void create_group(const std::string& name);
   void write_int_attribute(const std::string& object, const std::string& attr, std::int64_t v);
   void write_string_attribute(const std::string& object, const std::string& attr,

@@ -4,7 +4,10 @@
 //   .msh   Gmsh: reads MSH 4.1 ASCII and binary and MSH 2.2 ASCII, writes MSH 4.1 ASCII
 //          (gmsh.hpp; write_gmsh writes binary on request)
 //   .vtu   VTK XML UnstructuredGrid: write only, cells and fields for ParaView (vtu.hpp)
-// Coming with #5: .h5 + .xdmf, .cgns.
+//   .h5    aftmesh's native HDF5 mesh and solution (read and write; hdf5_mesh.hpp,
+//          docs/hdf5_format.md); writing also writes <stem>.xdmf and <stem>_facets.xdmf
+//   .xdmf  writing foo.xdmf writes foo.h5 + foo.xdmf + foo_facets.xdmf, as writing foo.h5 does
+// Coming with #5: reading .xdmf, .cgns.
 #include <aftmesh/solver_io/medit.hpp>
 
 #include <string>
