@@ -168,6 +168,8 @@ Array<T> File::read(const std::string& name, int rank, bool allow_lower_rank) co
                              std::to_string(i / a.cols()) + ", column " +
                              std::to_string(i % a.cols()));
     a.data = std::move(buf);
+  } else if constexpr (std::is_same_v<T, std::int64_t>) {
+    a.data = std::move(buf);
   } else {
     a.data.resize(count);
     for (hsize_t i = 0; i < count; ++i) {
@@ -239,16 +241,19 @@ void File::write(const std::string& name, const T* data, const std::vector<hsize
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   hsize_t count = 1;
   for (hsize_t n : dims) count *= n;
-  if (count * sizeof(T) > compress_above_bytes && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
-    // Chunks of about 1 MiB of whole rows; shuffle + deflate level 1 (most of the gain of
-    // higher levels on mesh data, at a fraction of the time).
+  const WriteOptions& o = options_;
+  if (!dims.empty() && count * sizeof(T) > o.compress_above_bytes) {
+    // Chunks of whole rows; shuffle + deflate level 1 by default (most of the gain of higher
+    // levels on mesh data, at a fraction of the time; bench/README.md).
     std::vector<hsize_t> chunk = dims;
     const hsize_t row_bytes = (count / std::max<hsize_t>(dims[0], 1)) * sizeof(T);
-    chunk[0] = std::clamp<hsize_t>(compress_above_bytes / std::max<hsize_t>(row_bytes, 1), 1,
+    chunk[0] = std::clamp<hsize_t>(o.chunk_bytes / std::max<hsize_t>(row_bytes, 1), 1,
                                    std::max<hsize_t>(dims[0], 1));
     H5Pset_chunk(dcpl.get(), int(chunk.size()), chunk.data());
-    H5Pset_shuffle(dcpl.get());
-    H5Pset_deflate(dcpl.get(), 1);
+    if (o.deflate_level > 0 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
+      if (o.shuffle) H5Pset_shuffle(dcpl.get());
+      H5Pset_deflate(dcpl.get(), unsigned(o.deflate_level));
+    }
   }
   const Handle lcpl = link_creation_list();
   Handle d(H5Dcreate2(file_.get(), name.c_str(), native_type<T>(), space.get(), lcpl.get(),

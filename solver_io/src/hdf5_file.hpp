@@ -64,8 +64,19 @@ struct Array {
   }
 };
 
-// Above this many bytes a written dataset is chunked and compressed (deflate 4, shuffle).
+// Above this many bytes a written dataset is chunked and compressed (by default: shuffle,
+// deflate level 1; see WriteOptions).
 inline constexpr std::size_t compress_above_bytes = 1 << 20;
+
+// How File::write stores a dataset: contiguous up to compress_above_bytes; above, in chunks of
+// about chunk_bytes (whole rows), through the shuffle filter and deflate at deflate_level
+// (0: chunked, no filters). compress_above_bytes = SIZE_MAX: always contiguous.
+struct WriteOptions {
+  std::size_t compress_above_bytes = h5::compress_above_bytes;
+  std::size_t chunk_bytes = 1 << 20;
+  int deflate_level = 1;
+  bool shuffle = true;
+};
 
 class File {
  public:
@@ -98,10 +109,12 @@ class File {
   std::int64_t read_int_attribute(const std::string& object, const std::string& attr) const;
   std::string read_string_attribute(const std::string& object, const std::string& attr) const;
 
-  // Writes a dataset (intermediate groups created), chunked and compressed above
-  // compress_above_bytes. T is double, std::int64_t or std::int32_t. WorkError on failure.
+  // Writes a dataset (intermediate groups created), chunked and compressed as the file's
+  // write_options() say. T is double, std::int64_t or std::int32_t. WorkError on failure.
   template <class T>
   void write(const std::string& name, const T* data, const std::vector<hsize_t>& dims);
+  const WriteOptions& write_options() const { return options_; }
+  void set_write_options(const WriteOptions& options) { options_ = options; }
   // Creates a group (and the groups above it) that tracks the creation order of its members.
   void create_group(const std::string& name);
   void write_int_attribute(const std::string& object, const std::string& attr, std::int64_t v);
@@ -114,6 +127,7 @@ class File {
   File(Handle file, std::string shown) : file_(std::move(file)), shown_(std::move(shown)) {}
   Handle file_;
   std::string shown_;
+  WriteOptions options_;
 };
 
 extern template Array<double> File::read<double>(const std::string&, int, bool) const;

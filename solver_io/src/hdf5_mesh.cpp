@@ -355,7 +355,8 @@ AnyMesh read_hdf5_mesh(const std::string& path) {
 }
 
 template <int Dim>
-void write_hdf5_mesh(const std::string& path, const SimplexMesh<Dim>& mesh) {
+void write_hdf5_mesh(const std::string& path, const SimplexMesh<Dim>& mesh,
+                     Hdf5Compression compression) {
   const std::size_t n = mesh.num_verts(), m = mesh.num_cells(), f = mesh.num_facets();
   if (!mesh.cell_marker.empty() && mesh.cell_marker.size() != m)
     throw WorkError(path + ": cannot write: cell_marker size differs from the number of cells");
@@ -370,11 +371,22 @@ void write_hdf5_mesh(const std::string& path, const SimplexMesh<Dim>& mesh) {
   AtomicFile h5(path);
   {
     h5::File out = h5::File::create(h5.temp_path(), path);
+    // By default integer datasets above 1 MiB (connectivity, markers, ids) are chunked, shuffle
+    // + deflate 1, which shrinks them several times for little time; floating-point ones
+    // (coordinates, fields) contiguous, because deflate saves only a third of them at many
+    // times the write time (bench/README.md, hdf5_bench).
+    h5::WriteOptions integers, reals;
+    if (compression != Hdf5Compression::all)
+      reals.compress_above_bytes = std::numeric_limits<std::size_t>::max();
+    if (compression == Hdf5Compression::none)
+      integers.compress_above_bytes = std::numeric_limits<std::size_t>::max();
     out.write_string_attribute("/", "format", "aftmesh");
     out.write_int_attribute("/", "version", hdf5_mesh_version);
     out.write_int_attribute("/", "dimension", Dim);
     out.create_group("/Mesh");
+    out.set_write_options(reals);
     out.write("/Mesh/coordinates", mesh.coords.data(), {n, Dim});
+    out.set_write_options(integers);
     out.write("/Mesh/cells", widened(mesh.cell2vert).data(), {m, Dim + 1});
     if (!mesh.cell_marker.empty()) {
       const std::vector<std::int32_t> cm(mesh.cell_marker.begin(), mesh.cell_marker.end());
@@ -395,6 +407,7 @@ void write_hdf5_mesh(const std::string& path, const SimplexMesh<Dim>& mesh) {
       out.write("/Mesh/global_ids", g.data(), {n});
     }
     out.create_group("/Fields");
+    out.set_write_options(reals);
     write_fields<Dim>(out, path, "/Fields/Vertex", mesh.vert_fields, n);
     write_fields<Dim>(out, path, "/Fields/Cell", mesh.cell_fields, m);
     out.close();
@@ -409,7 +422,7 @@ void write_hdf5_mesh(const std::string& path, const SimplexMesh<Dim>& mesh) {
   facets.commit();
 }
 
-template void write_hdf5_mesh<2>(const std::string&, const SimplexMesh<2>&);
-template void write_hdf5_mesh<3>(const std::string&, const SimplexMesh<3>&);
+template void write_hdf5_mesh<2>(const std::string&, const SimplexMesh<2>&, Hdf5Compression);
+template void write_hdf5_mesh<3>(const std::string&, const SimplexMesh<3>&, Hdf5Compression);
 
 }  // namespace aftmesh

@@ -15,6 +15,7 @@
 #include <pugixml.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -196,28 +197,46 @@ TEST_F(Hdf5MeshTest, LayoutTypesAndShapes) {
   H5Fclose(f);
 }
 
-TEST_F(Hdf5MeshTest, LargeDatasetsAreChunkedAndCompressed) {
+// Integer datasets above 1 MiB are chunked and compressed; floating-point ones stay
+// contiguous (hdf5_mesh.cpp says why).
+TEST_F(Hdf5MeshTest, LargeIntegerDatasetsAreChunkedAndCompressed) {
   Mesh2 m = test::square_mesh(300);  // 90601 vertices, 180000 triangles: cells 4.3 MB
+  m.cell_marker.assign(m.num_cells(), 3);
   write_hdf5_mesh(path("big.h5"), m);
   const hid_t f = H5Fopen(path("big.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  for (const char* name : {"/Mesh/cells", "/Mesh/coordinates"}) {
-    const hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
-    const hid_t dcpl = H5Dget_create_plist(d);
-    EXPECT_EQ(H5Pget_layout(dcpl), H5D_CHUNKED) << name;
-    hsize_t chunk[2] = {0, 0};
-    EXPECT_EQ(H5Pget_chunk(dcpl, 2, chunk), 2) << name;
-    EXPECT_GT(chunk[0], 1000u) << name;
-    bool deflate = false;
+  auto deflated = [](hid_t dcpl) {
+    bool deflate = false, shuffle = false;
     for (int i = 0; i < H5Pget_nfilters(dcpl); ++i) {
       unsigned flags = 0, values[8];
       std::size_t nvalues = 8;
       char filter_name[64];
       unsigned config = 0;
-      deflate =
-          deflate || H5Pget_filter2(dcpl, unsigned(i), &flags, &nvalues, values, sizeof filter_name,
-                                    filter_name, &config) == H5Z_FILTER_DEFLATE;
+      const H5Z_filter_t filter = H5Pget_filter2(dcpl, unsigned(i), &flags, &nvalues, values,
+                                                 sizeof filter_name, filter_name, &config);
+      deflate = deflate || filter == H5Z_FILTER_DEFLATE;
+      shuffle = shuffle || filter == H5Z_FILTER_SHUFFLE;
     }
-    EXPECT_TRUE(deflate) << name;
+    return deflate && shuffle;
+  };
+  {
+    const hid_t d = H5Dopen2(f, "/Mesh/cells", H5P_DEFAULT);
+    const hid_t dcpl = H5Dget_create_plist(d);
+    EXPECT_EQ(H5Pget_layout(dcpl), H5D_CHUNKED);
+    hsize_t chunk[2] = {0, 0};
+    EXPECT_EQ(H5Pget_chunk(dcpl, 2, chunk), 2);
+    EXPECT_GT(chunk[0], 1000u);
+    EXPECT_LT(chunk[0], m.num_cells());
+    EXPECT_EQ(chunk[1], 3u);
+    EXPECT_TRUE(deflated(dcpl));
+    H5Pclose(dcpl);
+    H5Dclose(d);
+  }
+  for (const char* name : {"/Mesh/coordinates", "/Mesh/cell_markers"}) {
+    // Coordinates: floating point, contiguous. Markers: 0.7 MB, under the threshold.
+    const hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+    const hid_t dcpl = H5Dget_create_plist(d);
+    EXPECT_EQ(H5Pget_layout(dcpl), H5D_CONTIGUOUS) << name;
+    EXPECT_FALSE(deflated(dcpl)) << name;
     H5Pclose(dcpl);
     H5Dclose(d);
   }
@@ -225,6 +244,30 @@ TEST_F(Hdf5MeshTest, LargeDatasetsAreChunkedAndCompressed) {
   // Structured connectivity compresses well: well under the 7 MB of raw cells + coordinates.
   EXPECT_LT(fs::file_size(path("big.h5")), 4u << 20);
   expect_same(m, std::get<Mesh2>(read_hdf5_mesh(path("big.h5"))));
+}
+
+TEST_F(Hdf5MeshTest, CompressionModes) {
+  const Mesh2 m = test::square_mesh(300);
+  auto layout = [&](const char* file, const char* dataset) {
+    const hid_t f = H5Fopen(path(file).c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t d = H5Dopen2(f, dataset, H5P_DEFAULT);
+    const hid_t dcpl = H5Dget_create_plist(d);
+    const H5D_layout_t l = H5Pget_layout(dcpl);
+    const int filters = H5Pget_nfilters(dcpl);
+    H5Pclose(dcpl);
+    H5Dclose(d);
+    H5Fclose(f);
+    return std::pair(l, filters);
+  };
+  write_hdf5_mesh(path("none.h5"), m, Hdf5Compression::none);
+  write_hdf5_mesh(path("all.h5"), m, Hdf5Compression::all);
+  EXPECT_EQ(layout("none.h5", "/Mesh/cells"), std::pair(H5D_CONTIGUOUS, 0));
+  EXPECT_EQ(layout("none.h5", "/Mesh/coordinates"), std::pair(H5D_CONTIGUOUS, 0));
+  EXPECT_EQ(layout("all.h5", "/Mesh/cells"), std::pair(H5D_CHUNKED, 2));  // shuffle, deflate
+  EXPECT_EQ(layout("all.h5", "/Mesh/coordinates"), std::pair(H5D_CHUNKED, 2));
+  EXPECT_LT(fs::file_size(path("all.h5")), fs::file_size(path("none.h5")) / 2);
+  expect_same(m, std::get<Mesh2>(read_hdf5_mesh(path("none.h5"))));
+  expect_same(m, std::get<Mesh2>(read_hdf5_mesh(path("all.h5"))));
 }
 
 TEST_F(Hdf5MeshTest, FailingWriteLeavesTheTargetsIntact) {

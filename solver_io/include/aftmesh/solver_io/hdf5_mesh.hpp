@@ -38,19 +38,27 @@ namespace aftmesh {
 
 inline constexpr int hdf5_mesh_version = 1;
 
+// Which datasets above 1 MiB are chunked and compressed (shuffle + deflate level 1); the others
+// are contiguous. On 10^6 vertices with 3 fields (bench/README.md): `integers` (the default)
+// makes the file 40% smaller than `none` at about twice the write time (connectivity shrinks
+// 7x); `all` saves another 25% at 7x the write time of `integers`, because float64 coordinates
+// and fields barely compress.
+enum class Hdf5Compression { integers, all, none };
+
 AnyMesh read_hdf5_mesh(const std::string& path);
 
 // `path` should end in .h5; the XDMF files take its stem. WorkError if a file cannot be written
 // or the mesh is inconsistent (a marker or field size, a field's components for its kind, a
 // field name that is empty, repeated or holds '/').
 template <int Dim>
-void write_hdf5_mesh(const std::string& path, const SimplexMesh<Dim>& mesh);
+void write_hdf5_mesh(const std::string& path, const SimplexMesh<Dim>& mesh,
+                     Hdf5Compression compression = Hdf5Compression::integers);
 
 // The XDMF files that write_hdf5_mesh writes beside `path`: <stem>.xdmf and <stem>_facets.xdmf.
 std::string hdf5_mesh_xdmf_path(const std::string& path);
 std::string hdf5_mesh_facets_xdmf_path(const std::string& path);
 
-extern template void write_hdf5_mesh<2>(const std::string&, const SimplexMesh<2>&);
-extern template void write_hdf5_mesh<3>(const std::string&, const SimplexMesh<3>&);
+extern template void write_hdf5_mesh<2>(const std::string&, const SimplexMesh<2>&, Hdf5Compression);
+extern template void write_hdf5_mesh<3>(const std::string&, const SimplexMesh<3>&, Hdf5Compression);
 
 }  // namespace aftmesh
