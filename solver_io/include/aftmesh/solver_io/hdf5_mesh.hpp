@@ -40,9 +40,9 @@ inline constexpr int hdf5_mesh_version = 1;
 
 // Which datasets above 1 MiB are chunked and compressed (shuffle + deflate level 1); the others
 // are contiguous. On 10^6 vertices with 3 fields (bench/README.md): `integers` (the default)
-// makes the file 40% smaller than `none` at about twice the write time (connectivity shrinks
-// 7x); `all` saves another 25% at 7x the write time of `integers`, because float64 coordinates
-// and fields barely compress.
+// makes the file 42% smaller than `none` for about twice the write time (0.46 s against 0.25 s,
+// `none` being at disk speed); `all` makes it another 24% smaller for 6x the write time of
+// `integers`, because float64 coordinates and fields barely compress.
 enum class Hdf5Compression { integers, all, none };
 
 AnyMesh read_hdf5_mesh(const std::string& path);
