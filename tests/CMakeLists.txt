@@ -87,7 +87,7 @@ foreach(check hdf5_meshio_check hdf5_h5py_example)
     add_test(NAME solver_io.${check}
       COMMAND ${CMAKE_COMMAND} -E echo "${check}: SKIP: python3 not found")
   endif()
-  set_tests_properties(solver_io.${check} PROPERTIES LABELS solver_io TIMEOUT 180
+  set_tests_properties(solver_io.${check} PROPERTIES LABELS solver_io TIMEOUT 300
     SKIP_RETURN_CODE 77 SKIP_REGULAR_EXPRESSION "${check}: SKIP")
 endforeach()
 

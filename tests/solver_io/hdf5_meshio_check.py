@@ -4,7 +4,8 @@ the same counts and values as hdf5_sample wrote beside them as raw arrays: point
 cells, cell markers, global ids and every field in <stem>.xdmf; the boundary facets and their
 markers in <stem>_facets.xdmf (meshio reads one Grid per XDMF file). Where dolfinx is installed
 (python3-dolfinx), XDMFFile.read_mesh(name="mesh") reads <stem>.xdmf with the same numbers of
-cells and vertices (dolfinx renumbers both, so only counts and the coordinate set compare).
+cells and vertices (dolfinx renumbers both, so only counts and the coordinate set compare), and
+solves a Poisson problem on it (the first run compiles its forms: about 30 s).
 
 Usage: hdf5_meshio_check.py <hdf5_sample executable> <work directory>
 Exit 77 (ctest SKIP_RETURN_CODE) when numpy, h5py or meshio is missing; 1 on any difference.
@@ -97,7 +98,28 @@ def check_dolfinx(work, name, dim, points, cells):
     expect(len(x) == len(points), f"{name}: dolfinx reads {len(x)} vertices")
     expect(np.array_equal(np.sort(x, axis=0), np.sort(points, axis=0)),
            f"{name}: dolfinx coordinates differ")
-    print(f"hdf5_meshio_check: {name}: dolfinx read_mesh: {len(x)} vertices, {len(cells)} cells")
+    # And solves a Poisson problem on it: -laplace(u) = 1 in the unit square or cube, u = 0 on
+    # the boundary. The integral of u is 0.0351 (square) and 0.0175 (cube) for the exact solution;
+    # P1 on these coarse meshes (the cube has one interior vertex) gives less.
+    import ufl
+    from dolfinx import fem
+    from dolfinx import mesh as dmesh
+    from dolfinx.fem.petsc import LinearProblem
+    from petsc4py import PETSc
+    V = fem.FunctionSpace(mesh, ("Lagrange", 1))
+    mesh.topology.create_connectivity(tdim - 1, tdim)
+    boundary = fem.locate_dofs_topological(V, tdim - 1, dmesh.exterior_facet_indices(mesh.topology))
+    bc = fem.dirichletbc(PETSc.ScalarType(0), boundary, V)
+    u, v = ufl.TrialFunction(V), ufl.TestFunction(V)
+    a = ufl.inner(ufl.grad(u), ufl.grad(v)) * ufl.dx
+    rhs = fem.Constant(mesh, PETSc.ScalarType(1)) * v * ufl.dx
+    uh = LinearProblem(a, rhs, bcs=[bc],
+                       petsc_options={"ksp_type": "preonly", "pc_type": "lu"}).solve()
+    integral = fem.assemble_scalar(fem.form(uh * ufl.dx))
+    band = (0.02, 0.036) if dim == 2 else (0.002, 0.018)
+    expect(band[0] < integral < band[1], f"{name}: dolfinx Poisson integral {integral}")
+    print(f"hdf5_meshio_check: {name}: dolfinx read_mesh: {len(x)} vertices, {len(cells)} cells; "
+          f"Poisson solution integral {integral:.5f}")
 
 
 def main():
