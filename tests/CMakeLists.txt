@@ -91,6 +91,20 @@ foreach(check hdf5_meshio_check hdf5_h5py_example)
     SKIP_RETURN_CODE 77 SKIP_REGULAR_EXPRESSION "${check}: SKIP")
 endforeach()
 
+# ParaView (Debian's paraview + python3-paraview, not in .ci/install-deps: 130 packages) opens
+# our .xdmf files with its XDMF 3 reader; skipped where pvbatch is missing.
+find_program(AFTMESH_PVBATCH pvbatch)
+if(AFTMESH_PVBATCH)
+  add_test(NAME solver_io.hdf5_paraview_check COMMAND ${AFTMESH_PVBATCH}
+    --force-offscreen-rendering ${CMAKE_CURRENT_SOURCE_DIR}/solver_io/hdf5_paraview_check.py
+    $<TARGET_FILE:hdf5_sample> ${CMAKE_CURRENT_BINARY_DIR}/hdf5_paraview_check)
+else()
+  add_test(NAME solver_io.hdf5_paraview_check
+    COMMAND ${CMAKE_COMMAND} -E echo "hdf5_paraview_check: SKIP: pvbatch not found")
+endif()
+set_tests_properties(solver_io.hdf5_paraview_check PROPERTIES LABELS solver_io TIMEOUT 300
+  SKIP_REGULAR_EXPRESSION "hdf5_paraview_check: SKIP")
+
 add_executable(cli_tests app/cli_test.cpp app/cases_test.cpp)
 target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE AFTMESH_EXECUTABLE="$<TARGET_FILE:aftmesh>"
