@@ -15,8 +15,8 @@
 //   /Fields/Cell/<name>     (m, c)   float64    symmetric_tensor | other
 //
 // Symmetric tensors are stored (xx, xy, yy) in 2D and (xx, xy, yy, xz, yz, zz) in 3D, as in
-// SimplexMesh and Medit .sol. The metric, when there is one, is the vertex field "metric" of
-// kind symmetric_tensor.
+// SimplexMesh (the upper triangle column by column). The metric, when there is one, is the
+// vertex field "metric" of kind symmetric_tensor.
 //
 // Writing foo.h5 also writes foo.xdmf (one Grid "mesh": cells, coordinates, cell markers,
 // global ids and the fields; what dolfinx's XDMFFile.read_mesh(name="mesh") and meshio read)
