@@ -168,6 +168,8 @@ Array<T> File::read(const std::string& name, int rank, bool allow_lower_rank) co
                              std::to_string(i / a.cols()) + ", column " +
                              std::to_string(i % a.cols()));
     a.data = std::move(buf);
+  } else if constexpr (std::is_same_v<T, std::int64_t>) {
+    a.data = std::move(buf);
   } else {
     a.data.resize(count);
     for (hsize_t i = 0; i < count; ++i) {
@@ -209,9 +211,13 @@ std::string File::read_string_attribute(const std::string& object, const std::st
   Handle space(H5Aget_space(a.get()), H5Sclose);
   if (H5Tget_class(type.get()) != H5T_STRING || H5Sget_simple_extent_npoints(space.get()) != 1)
     throw InputError(shown_, place, "expected a string");
+  // The memory type takes the file's character set: HDF5 does not convert between ASCII and
+  // UTF-8 (h5py writes UTF-8 variable-length strings).
+  const H5T_cset_t cset = H5Tget_cset(type.get());
   if (H5Tis_variable_str(type.get()) > 0) {
     Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem.get(), H5T_VARIABLE);
+    H5Tset_cset(mem.get(), cset);
     char* s = nullptr;
     if (H5Aread(a.get(), mem.get(), &s) < 0 || !s) throw InputError(shown_, place, "unreadable");
     std::string v(s);
@@ -222,6 +228,7 @@ std::string File::read_string_attribute(const std::string& object, const std::st
   std::string v(n, '\0');
   Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(mem.get(), n);
+  H5Tset_cset(mem.get(), cset);
   if (H5Aread(a.get(), mem.get(), v.data()) < 0) throw InputError(shown_, place, "unreadable");
   v.resize(std::min(v.find('\0'), v.size()));
   while (!v.empty() && v.back() == ' ') v.pop_back();  // Fortran's space padding
@@ -234,16 +241,19 @@ void File::write(const std::string& name, const T* data, const std::vector<hsize
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   hsize_t count = 1;
   for (hsize_t n : dims) count *= n;
-  if (count * sizeof(T) > compress_above_bytes && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
-    // Chunks of about 1 MiB of whole rows; shuffle + deflate level 1 (most of the gain of
-    // higher levels on mesh data, at a fraction of the time).
+  const WriteOptions& o = options_;
+  if (!dims.empty() && count * sizeof(T) > o.compress_above_bytes) {
+    // Chunks of whole rows; shuffle + deflate level 1 by default (most of the gain of higher
+    // levels on mesh data, at a fraction of the time; bench/README.md).
     std::vector<hsize_t> chunk = dims;
     const hsize_t row_bytes = (count / std::max<hsize_t>(dims[0], 1)) * sizeof(T);
-    chunk[0] = std::clamp<hsize_t>(compress_above_bytes / std::max<hsize_t>(row_bytes, 1), 1,
+    chunk[0] = std::clamp<hsize_t>(o.chunk_bytes / std::max<hsize_t>(row_bytes, 1), 1,
                                    std::max<hsize_t>(dims[0], 1));
     H5Pset_chunk(dcpl.get(), int(chunk.size()), chunk.data());
-    H5Pset_shuffle(dcpl.get());
-    H5Pset_deflate(dcpl.get(), 1);
+    if (o.deflate_level > 0 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
+      if (o.shuffle) H5Pset_shuffle(dcpl.get());
+      H5Pset_deflate(dcpl.get(), unsigned(o.deflate_level));
+    }
   }
   const Handle lcpl = link_creation_list();
   Handle d(H5Dcreate2(file_.get(), name.c_str(), native_type<T>(), space.get(), lcpl.get(),
@@ -257,7 +267,10 @@ void File::write(const std::string& name, const T* data, const std::vector<hsize
 void File::create_group(const std::string& name) {
   if (exists(name)) return;
   const Handle lcpl = link_creation_list();
-  Handle g(H5Gcreate2(file_.get(), name.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  // Members listed in creation order (members()), so that fields read back in written order.
+  Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
+  H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  Handle g(H5Gcreate2(file_.get(), name.c_str(), lcpl.get(), gcpl.get(), H5P_DEFAULT), H5Gclose);
   if (!g.valid()) throw WorkError(shown_ + ": cannot create group " + name + ": " + hdf5_reason());
 }
 
