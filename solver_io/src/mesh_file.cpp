@@ -2,6 +2,7 @@
 #include <aftmesh/solver_io/gmsh.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
 #include <aftmesh/solver_io/vtu.hpp>
+#include <aftmesh/solver_io/xdmf.hpp>
 
 #include <filesystem>
 
@@ -26,8 +27,9 @@ AnyMesh read_mesh(const std::string& path) {
   const std::string ext = extension(path);
   if (ext == ".mesh") return read_medit(path);
   if (ext == ".msh") return read_gmsh(path);
+  if (ext == ".xdmf") return read_xdmf(path);
   if (ext == ".vtu") throw InputError(path, "", "reading .vtu is not supported");
-  unsupported(path, "read", ".mesh, .msh");
+  unsupported(path, "read", ".mesh, .msh, .xdmf");
 }
 
 template <int Dim>

@@ -4,7 +4,9 @@
 //   .msh   Gmsh: reads MSH 4.1 ASCII and binary and MSH 2.2 ASCII, writes MSH 4.1 ASCII
 //          (gmsh.hpp; write_gmsh writes binary on request)
 //   .vtu   VTK XML UnstructuredGrid: write only, cells and fields for ParaView (vtu.hpp)
-// Coming with #5: .h5 + .xdmf, .cgns.
+//   .xdmf  XDMF 3 + HDF5 (or inline XML data): read, as dolfinx 0.5 and ParaView/meshio write
+//          it, with mesh tags as markers and functions as fields (xdmf.hpp)
+// Coming with #5: writing .h5 + .xdmf, .cgns.
 #include <aftmesh/solver_io/medit.hpp>
 
 #include <string>
