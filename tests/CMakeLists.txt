@@ -64,6 +64,40 @@ endif()
 set_tests_properties(solver_io.meshio_check PROPERTIES LABELS solver_io TIMEOUT 120
   SKIP_RETURN_CODE 77 SKIP_REGULAR_EXPRESSION "meshio_check: SKIP")
 
+# dolfinx (python3-dolfinx) reads an XDMF mesh with XDMFFile.read_mesh and solves a Poisson
+# problem on it (dolfinx_check.py). AFTMESH_DOLFINX_CHECK_XDMF names the file; empty: a sample
+# that the script writes with h5py in the layout of our .h5 + .xdmf. Skipped (exit 77) where
+# dolfinx is missing; the first python3 on PATH that imports dolfinx runs it.
+set(AFTMESH_DOLFINX_CHECK_XDMF "" CACHE STRING
+  "XDMF mesh that solver_io.dolfinx_check gives dolfinx (empty: a sample written by h5py)")
+set(dolfinx_python "")
+foreach(dir IN LISTS path_dirs)
+  if(NOT dolfinx_python AND EXISTS "${dir}/python3")
+    execute_process(COMMAND "${dir}/python3" -c "import dolfinx" RESULT_VARIABLE rc
+      OUTPUT_QUIET ERROR_QUIET)
+    if(rc EQUAL 0)
+      set(dolfinx_python "${dir}/python3")
+    endif()
+  endif()
+endforeach()
+if(NOT dolfinx_python)
+  set(dolfinx_python "${any_python}")  # the script reports the missing module and skips
+endif()
+if(AFTMESH_DOLFINX_CHECK_XDMF)
+  set(dolfinx_check_args "${AFTMESH_DOLFINX_CHECK_XDMF}")
+else()
+  set(dolfinx_check_args --sample ${CMAKE_CURRENT_BINARY_DIR}/dolfinx_check/sample.xdmf)
+endif()
+if(dolfinx_python)
+  add_test(NAME solver_io.dolfinx_check COMMAND ${dolfinx_python}
+    ${CMAKE_CURRENT_SOURCE_DIR}/solver_io/dolfinx_check.py ${dolfinx_check_args})
+else()
+  add_test(NAME solver_io.dolfinx_check
+    COMMAND ${CMAKE_COMMAND} -E echo "dolfinx_check: SKIP: python3 not found")
+endif()
+set_tests_properties(solver_io.dolfinx_check PROPERTIES LABELS solver_io TIMEOUT 300
+  SKIP_RETURN_CODE 77 SKIP_REGULAR_EXPRESSION "dolfinx_check: SKIP")
+
 add_executable(cli_tests app/cli_test.cpp app/cases_test.cpp)
 target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE AFTMESH_EXECUTABLE="$<TARGET_FILE:aftmesh>"
