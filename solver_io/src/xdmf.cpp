@@ -204,6 +204,8 @@ void Reader::expand(pugi::xml_node node, std::vector<pugi::xml_node>& out, int d
     return;
   }
   if (depth > 8) fail(node, "xi:include nested more than 8 deep");
+  // Includes of includes multiply: a bound keeps a hostile file from taking forever.
+  if (out.size() > 100000) fail(node, "xi:include expands to more than 100000 elements");
   if (*node.attribute("href").value())
     fail(node, "xi:include of another file (href) is not supported, only a local xpointer");
   std::string_view xp = trim(node.attribute("xpointer").value());
@@ -477,7 +479,8 @@ Topology Reader::read_topology(pugi::xml_node topology) {
     const auto [end, ec] = std::from_chars(base.data(), base.data() + base.size(), offset);
     if (ec != std::errc() || end != base.data() + base.size())
       fail(topology, "bad BaseOffset '" + std::string(base) + "'");
-    for (std::int64_t& v : t.cells.data) v -= offset;
+    for (std::int64_t& v : t.cells.data)
+      if (__builtin_sub_overflow(v, offset, &v)) fail(topology, "BaseOffset overflows an index");
   }
   return t;
 }
@@ -659,6 +662,13 @@ AnyMesh Reader::build(Block<double> geometry, const Topology& topology) {
   mesh.coords = std::move(geometry.data);
   std::string problem;
   mesh.cell2vert = checked_ids(topology.cells, num_verts, &problem);
+  for (std::size_t c = 0; problem.empty() && c < mesh.cell2vert.size() / (D + 1); ++c)
+    for (int j = 0; j < D; ++j)
+      for (int k = j + 1; k <= D; ++k)
+        if (mesh.cell2vert[c * (D + 1) + std::size_t(j)] ==
+            mesh.cell2vert[c * (D + 1) + std::size_t(k)])
+          problem = "element " + std::to_string(c) + " repeats vertex " +
+                    std::to_string(mesh.cell2vert[c * (D + 1) + std::size_t(j)]);
   if (!problem.empty()) fail(first_child(mesh_topology_, "DataItem"), problem);
   if (mesh.cell2vert.size() / (D + 1) >= std::size_t(no_id)) fail(mesh_topology_, "too many cells");
   orient_cells_and_facets(mesh);  // dolfinx writes both orientations

@@ -477,6 +477,29 @@ TEST_F(XdmfTest, XincludeErrors) {
   EXPECT_NE(h.find("xi:include of another file (href) is not supported"), std::string::npos) << h;
 }
 
+TEST_F(XdmfTest, IncludeCycles) {
+  const std::string e = error_of_square("xpointer(/Xdmf/Domain/Grid/Geometry)", "xpointer(//*)");
+  EXPECT_NE(e.find("xi:include (line 14): xi:include nested more than 8 deep"), std::string::npos)
+      << e;
+}
+
+TEST_F(XdmfTest, BaseOffsetAndFlatTopology) {
+  const Mesh2 m = std::get<Mesh2>(read_xdmf(write_text(
+      "one_based.xdmf", replaced(replaced(inline_square, R"(NodesPerElement="3">)",
+                                          R"(NodesPerElement="3" BaseOffset="1">)"),
+                                 R"(Dimensions="2 3" NumberType="Int" Format="XML">0 1 2  0 3 2)",
+                                 R"(Dimensions="6" NumberType="Int" Format="XML">1 2 3  1 4 3)"))));
+  const Mesh2 r = std::get<Mesh2>(read_xdmf(write_text("square.xdmf", inline_square)));
+  EXPECT_EQ(m.cell2vert, r.cell2vert);
+  EXPECT_EQ(m.facet2vert, r.facet2vert);
+}
+
+TEST_F(XdmfTest, RepeatedVertexInACell) {
+  const std::string e = error_of(replaced(inline_square, "0 1 2  0 3 2", "0 1 1  0 3 2"));
+  EXPECT_NE(e.find("Topology/DataItem (line 6): element 0 repeats vertex 1"), std::string::npos)
+      << e;
+}
+
 TEST_F(XdmfTest, TagErrors) {
   // Values of another length than the tagged entities.
   const std::string e =
