@@ -3,6 +3,7 @@
 #include <aftmesh/solver_io/hdf5_mesh.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
 #include <aftmesh/solver_io/vtu.hpp>
+#include <aftmesh/solver_io/xdmf.hpp>
 
 #include <filesystem>
 
@@ -28,8 +29,9 @@ AnyMesh read_mesh(const std::string& path) {
   if (ext == ".mesh") return read_medit(path);
   if (ext == ".msh") return read_gmsh(path);
   if (ext == ".h5") return read_hdf5_mesh(path);
+  if (ext == ".xdmf") return read_xdmf(path);
   if (ext == ".vtu") throw InputError(path, "", "reading .vtu is not supported");
-  unsupported(path, "read", ".mesh, .msh, .h5");
+  unsupported(path, "read", ".mesh, .msh, .h5, .xdmf");
 }
 
 template <int Dim>

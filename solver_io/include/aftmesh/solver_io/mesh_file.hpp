@@ -6,8 +6,10 @@
 //   .vtu   VTK XML UnstructuredGrid: write only, cells and fields for ParaView (vtu.hpp)
 //   .h5    aftmesh's native HDF5 mesh and solution (read and write; hdf5_mesh.hpp,
 //          docs/hdf5_format.md); writing also writes <stem>.xdmf and <stem>_facets.xdmf
-//   .xdmf  writing foo.xdmf writes foo.h5 + foo.xdmf + foo_facets.xdmf, as writing foo.h5 does
-// Coming with #5: reading .xdmf, .cgns.
+//   .xdmf  XDMF 3 + HDF5 (or inline XML data): read, as dolfinx 0.5 and ParaView/meshio write
+//          it, with mesh tags as markers and functions as fields (xdmf.hpp); writing foo.xdmf
+//          writes foo.h5 + foo.xdmf + foo_facets.xdmf, as writing foo.h5 does
+// Coming with #5: .cgns.
 #include <aftmesh/solver_io/medit.hpp>
 
 #include <string>
