@@ -63,6 +63,21 @@ endif()
 set_tests_properties(solver_io.meshio_check PROPERTIES LABELS solver_io TIMEOUT 120
   SKIP_RETURN_CODE 77 SKIP_REGULAR_EXPRESSION "meshio_check: SKIP")
 
+# CGNS (cgns.hpp): the tests also write files with the raw CGNS API (layouts of other tools),
+# and cgnscheck (cgns-convert) checks what cgns_sample writes; skipped (exit 77) without it.
+target_sources(solver_io_tests PRIVATE solver_io/cgns_test.cpp)
+target_include_directories(solver_io_tests SYSTEM PRIVATE ${CGNS_INCLUDE_DIR})
+target_link_libraries(solver_io_tests PRIVATE ${CGNS_LIBRARY})
+add_executable(cgns_sample solver_io/cgns_sample.cpp)
+target_link_libraries(cgns_sample PRIVATE aftmesh::solver_io)
+target_include_directories(cgns_sample PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+aftmesh_set_warnings(cgns_sample)
+add_dependencies(solver_io_tests cgns_sample)
+add_test(NAME solver_io.cgnscheck COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/solver_io/cgnscheck.sh
+  $<TARGET_FILE:cgns_sample> ${CMAKE_CURRENT_BINARY_DIR}/cgnscheck)
+set_tests_properties(solver_io.cgnscheck PROPERTIES LABELS solver_io TIMEOUT 120
+  SKIP_RETURN_CODE 77)
+
 add_executable(cli_tests app/cli_test.cpp app/cases_test.cpp)
 target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE AFTMESH_EXECUTABLE="$<TARGET_FILE:aftmesh>"

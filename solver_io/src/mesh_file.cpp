@@ -1,4 +1,5 @@
 #include <aftmesh/core/error.hpp>
+#include <aftmesh/solver_io/cgns.hpp>
 #include <aftmesh/solver_io/gmsh.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
 #include <aftmesh/solver_io/vtu.hpp>
@@ -26,8 +27,9 @@ AnyMesh read_mesh(const std::string& path) {
   const std::string ext = extension(path);
   if (ext == ".mesh") return read_medit(path);
   if (ext == ".msh") return read_gmsh(path);
+  if (ext == ".cgns") return read_cgns(path);
   if (ext == ".vtu") throw InputError(path, "", "reading .vtu is not supported");
-  unsupported(path, "read", ".mesh, .msh");
+  unsupported(path, "read", ".mesh, .msh, .cgns");
 }
 
 template <int Dim>
@@ -36,7 +38,8 @@ void write_mesh(const std::string& path, const SimplexMesh<Dim>& mesh) {
   if (ext == ".mesh") return write_medit(path, mesh);
   if (ext == ".msh") return write_gmsh(path, mesh);
   if (ext == ".vtu") return write_vtu(path, mesh);
-  unsupported(path, "write", ".mesh, .msh, .vtu");
+  if (ext == ".cgns") return write_cgns(path, mesh);
+  unsupported(path, "write", ".mesh, .msh, .vtu, .cgns");
 }
 
 template void write_mesh<2>(const std::string&, const SimplexMesh<2>&);

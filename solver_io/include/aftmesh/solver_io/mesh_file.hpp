@@ -4,7 +4,8 @@
 //   .msh   Gmsh: reads MSH 4.1 ASCII and binary and MSH 2.2 ASCII, writes MSH 4.1 ASCII
 //          (gmsh.hpp; write_gmsh writes binary on request)
 //   .vtu   VTK XML UnstructuredGrid: write only, cells and fields for ParaView (vtu.hpp)
-// Coming with #5: .h5 + .xdmf, .cgns.
+//   .cgns  CGNS (HDF5): read and write, markers and fields (cgns.hpp)
+// Coming with #5: .h5 + .xdmf.
 #include <aftmesh/solver_io/medit.hpp>
 
 #include <string>
