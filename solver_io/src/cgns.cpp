@@ -160,14 +160,20 @@ class Writer {
       check(cg_section_write(fn_, base_, zone_, section.c_str(), Dim == 2 ? BAR_2 : TRI_3, start,
                              end, 0, conn.data(), &s),
             "Base/Zone/" + section);
+      // The BC names its Family_t: ParaView loads unstructured BCs as patches only when they
+      // are FamilySpecified (or Dirichlet, Neumann, Wall), and names the patches by family.
       const std::string bc = "marker_" + std::to_string(marker);
+      int family;
+      check(cg_family_write(fn_, base_, bc.c_str(), &family), "Base/" + bc);
       const cgsize_t range[2] = {start, end};
       int b;
-      check(
-          cg_boco_write(fn_, base_, zone_, bc.c_str(), BCTypeUserDefined, PointRange, 2, range, &b),
-          "Base/Zone/ZoneBC/" + bc);
+      check(cg_boco_write(fn_, base_, zone_, bc.c_str(), FamilySpecified, PointRange, 2, range, &b),
+            "Base/Zone/ZoneBC/" + bc);
       check(cg_boco_gridlocation_write(fn_, base_, zone_, b, Dim == 2 ? EdgeCenter : FaceCenter),
             "Base/Zone/ZoneBC/" + bc + "/GridLocation");
+      check(cg_goto(fn_, base_, "Zone_t", zone_, "ZoneBC_t", 1, "BC_t", b, "end"),
+            "Base/Zone/ZoneBC/" + bc);
+      check(cg_famname_write(bc.c_str()), "Base/Zone/ZoneBC/" + bc + "/FamilyName");
       i = j;
     }
 
@@ -266,10 +272,11 @@ struct Array {
 std::optional<int> trailing_integer(const std::string& name) {
   std::size_t i = name.size();
   while (i > 0 && std::isdigit(static_cast<unsigned char>(name[i - 1]))) --i;
-  if (i == name.size() || name.size() - i > 9) return std::nullopt;
-  int value = std::stoi(name.substr(i));
+  if (i == name.size() || name.size() - i > 10) return std::nullopt;
+  long long value = std::stoll(name.substr(i));
   if (i > 0 && name[i - 1] == '-' && (i == 1 || name[i - 2] == '_')) value = -value;
-  return value;
+  if (value < INT_MIN || value > INT_MAX) return std::nullopt;
+  return int(value);
 }
 
 // The marker numbers of named things (BCs, sections): the integers their names end in when all
@@ -428,6 +435,15 @@ class Reader {
     auto by_number = [](const Element& a, const Element& b) { return a.number < b.number; };
     std::stable_sort(cells.begin(), cells.end(), by_number);
     std::stable_sort(facets.begin(), facets.end(), by_number);
+    std::vector<std::pair<cgsize_t, int>> taken;
+    for (const auto* list : {&cells, &facets})
+      for (const Element& e : *list) taken.emplace_back(e.number, e.section);
+    std::sort(taken.begin(), taken.end());
+    for (std::size_t i = 1; i < taken.size(); ++i)
+      if (taken[i].first == taken[i - 1].first)
+        fail(at(sections[taken[i].second]), "element " + std::to_string(taken[i].first) +
+                                                " is also in section " +
+                                                sections[taken[i - 1].second]);
     for (const Element& c : cells) {
       std::array<Id, D + 1> v;
       std::copy_n(c.verts.begin(), D + 1, v.begin());
@@ -475,6 +491,7 @@ class Reader {
     int ngrids = 0;
     check(cg_ngrids(fn_, base_, zone_, &ngrids), zone_path_, "cannot count the grids");
     if (ngrids == 0) fail(place, "no GridCoordinates_t node");
+    // cg_open has checked that every coordinate array has the zone's number of vertices.
     int ncoords = 0;
     check(cg_ncoords(fn_, base_, zone_, &ncoords), place, "cannot count the coordinates");
     std::set<std::string> present;

@@ -199,6 +199,10 @@ TEST_F(CgnsTest, RoundTrip2dIsExact) {
   test::jiggle(m, 0.03, 5);
   for (Id v = 0; v < m.num_verts(); ++v) m.point(v) += Mesh2::Point(1.0 / 3.0, 1e-17 * v - 7.1e12);
   mark(m);
+  // Markers at the ends of int survive as names ("marker_-2147483648") and as array values.
+  m.facet_marker[1] = std::numeric_limits<int>::max();
+  m.facet_marker[5] = std::numeric_limits<int>::min();
+  m.cell_marker[0] = std::numeric_limits<int>::min();
   add_fields(m);
   write_cgns(path("square.cgns"), m);
   for (const auto& entry : fs::directory_iterator(dir_))
@@ -287,14 +291,27 @@ TEST_F(CgnsTest, FileHasTheDocumentedLayout) {
     ASSERT_EQ(cg_boco_gridlocation_read(fn, 1, 1, b, &location), CG_OK);
     cgsize_t range[2];
     ASSERT_EQ(cg_boco_read(fn, 1, 1, b, range, nullptr), CG_OK);
-    bcs.push_back(std::string(name) + " " + cg_PointSetTypeName(ptset) + " " +
-                  cg_GridLocationName(location) + " " + std::to_string(range[0]) + ".." +
-                  std::to_string(range[1]));
+    ASSERT_EQ(cg_goto(fn, 1, "Zone_t", 1, "ZoneBC_t", 1, "BC_t", b, "end"), CG_OK);
+    char family[33];
+    ASSERT_EQ(cg_famname_read(family), CG_OK);
+    bcs.push_back(std::string(name) + " " + cg_BCTypeName(type) + " " + family + " " +
+                  cg_PointSetTypeName(ptset) + " " + cg_GridLocationName(location) + " " +
+                  std::to_string(range[0]) + ".." + std::to_string(range[1]));
   }
-  EXPECT_EQ(bcs,
-            (std::vector<std::string>{
-                "marker_-1 PointRange FaceCenter 7..9", "marker_0 PointRange FaceCenter 10..12",
-                "marker_2 PointRange FaceCenter 13..15", "marker_7 PointRange FaceCenter 16..18"}));
+  EXPECT_EQ(bcs, (std::vector<std::string>{
+                     "marker_-1 FamilySpecified marker_-1 PointRange FaceCenter 7..9",
+                     "marker_0 FamilySpecified marker_0 PointRange FaceCenter 10..12",
+                     "marker_2 FamilySpecified marker_2 PointRange FaceCenter 13..15",
+                     "marker_7 FamilySpecified marker_7 PointRange FaceCenter 16..18"}));
+  int nfamilies;
+  ASSERT_EQ(cg_nfamilies(fn, 1, &nfamilies), CG_OK);
+  std::vector<std::string> families;
+  for (int f = 1; f <= nfamilies; ++f) {
+    int nboco, ngeo;
+    ASSERT_EQ(cg_family_read(fn, 1, f, name, &nboco, &ngeo), CG_OK);
+    families.push_back(name);
+  }
+  EXPECT_EQ(families, (std::vector<std::string>{"marker_-1", "marker_0", "marker_2", "marker_7"}));
   int nsols;
   ASSERT_EQ(cg_nsols(fn, 1, 1, &nsols), CG_OK);
   std::vector<std::string> arrays;
@@ -592,6 +609,15 @@ TEST_F(CgnsTest, UnsupportedZonesAndBadContentNameTheNode) {
   }
   EXPECT_EQ(error_of(path("no_coordinates.cgns")),
             path("no_coordinates.cgns") + ":Base/Zone/GridCoordinates: no GridCoordinates_t node");
+  {
+    RawFile f(path("twice.cgns"), 2, 2);
+    f.zone("Zone", 4, 2);
+    f.coords(m);
+    f.section("Cells", TRI_3, 1, cells_of(m, 0, 2));
+    f.section("Edges", BAR_2, 2, {1, 2});
+  }
+  EXPECT_EQ(error_of(path("twice.cgns")),
+            path("twice.cgns") + ":Base/Zone/Edges: element 2 is also in section Cells");
   {
     RawFile f(path("range.cgns"), 2, 2);
     f.zone("Zone", 4, 2);

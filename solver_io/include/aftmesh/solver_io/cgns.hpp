@@ -8,9 +8,10 @@
 //                             order
 //   Zone/Boundary_<m>         BAR_2 (2D) or TRI_3 (3D) Elements_t, one per facet marker m, in
 //                             increasing marker order, numbered on after the cells
-//   Zone/ZoneBC/marker_<m>    BC_t (BCTypeUserDefined) per facet marker: PointRange over the
-//                             elements of Boundary_<m>, GridLocation EdgeCenter (2D) or
-//                             FaceCenter (3D)
+//   Zone/ZoneBC/marker_<m>    BC_t per facet marker: PointRange over the elements of
+//                             Boundary_<m>, GridLocation EdgeCenter (2D) or FaceCenter (3D),
+//                             FamilySpecified with FamilyName marker_<m>
+//   Base/marker_<m>           Family_t per facet marker (no physics: we know none)
 //   Zone/VertexFields         FlowSolution_t at Vertex: the vert_fields
 //   Zone/CellFields           FlowSolution_t at CellCenter: the cell_fields
 //   Zone/CellMarker           FlowSolution_t at CellCenter holding one Integer array
@@ -24,10 +25,11 @@
 // is what ParaView shows: its CGNS reader merges the cell sections of a zone into one block
 // and loads CellCenter solutions as cell arrays, so "CellMarker" can be coloured and
 // thresholded, and cells keep their order. Facets need sections of their own anyway, and one
-// section per marker is also what solvers that read markers from section names (SU2) expect;
-// ParaView loads the BCs as patches ("Load Patches"). The cost: facets come back grouped by
-// marker (stable within a marker), so a round trip keeps the facet order only when the facets
-// are already grouped that way.
+// section per marker is also what solvers that read markers from section names (SU2) expect.
+// ParaView loads the BCs as patches named by their families ("Load Patches"; VTK's reader
+// takes only FamilySpecified, Dirichlet, Neumann and Wall BCs of unstructured zones, hence
+// the families). The cost: facets come back grouped by marker (stable within a marker), so a
+// round trip keeps the facet order only when the facets are already grouped that way.
 //
 // Reading accepts what other tools write, one base with one Unstructured zone:
 //  - cell dimension 2 (TRI_3 cells, BAR_2 facets) or 3 (TETRA_4 cells, TRI_3 facets); a 2D
@@ -36,7 +38,8 @@
 //    are of those types; NODE sections (and BAR_2 in 3D) are skipped; any other element type
 //    (QUAD_4, HEXA_8, PYRA_5, PENTA_6, NGON_n, high order) is an InputError naming the
 //    section;
-//  - vertices in file order; cells and facets in increasing element number;
+//  - all vertices in file order, used or not (fields refer to them); cells and facets in
+//    increasing element number;
 //  - cell markers: the "CellMarker" array above if present; otherwise, when the cells come
 //    from more than one section, each cell gets the number of its section; otherwise none;
 //  - facet markers: when the zone has BC_t nodes, each facet gets the number of the first BC
