@@ -411,6 +411,8 @@ void write_sections_file(const std::string& path, const Mesh2& m, const char* bc
   f.field(s, "StressYY", tyy);
   f.field(s, "StressXX", txx);
   f.field(s, "Flag", flag);
+  const int later = f.solution("Later", Vertex);  // a name taken by an earlier solution
+  f.field(later, "Pressure", std::vector<double>(m.num_verts(), 7.0));
   const int c = f.solution("Cellwise", CellCenter);
   std::vector<double> rho;
   for (Id e = 0; e < 8; ++e) rho.push_back(10.0 + e);  // by element number: cell e
@@ -445,7 +447,9 @@ TEST_F(CgnsTest, ReadsSeveralSectionsMixedSectionsAndBcs) {
   const std::vector<int> facet_markers = expected_facet_markers(m, 4, 9);
   EXPECT_EQ(facet_markers, (std::vector<int>{4, 4, 4, 9, 9, 0, 0, 0}));
   EXPECT_EQ(r.facet_marker, facet_markers);
-  ASSERT_EQ(r.vert_fields.size(), 4u);
+  ASSERT_EQ(r.vert_fields.size(), 5u);
+  EXPECT_EQ(r.vert_fields[4].name, "Later_Pressure");
+  EXPECT_EQ(r.vert_fields[4].values, std::vector<double>(m.num_verts(), 7.0));
   const Field& u = r.vert_fields[0];
   EXPECT_EQ(u.name, "Velocity");
   EXPECT_EQ(u.kind, FieldKind::vector);

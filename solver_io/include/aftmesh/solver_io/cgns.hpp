@@ -40,26 +40,30 @@
 //    section;
 //  - all vertices in file order, used or not (fields refer to them); cells and facets in
 //    increasing element number;
-//  - cell markers: the "CellMarker" array above if present; otherwise, when the cells come
-//    from more than one section, each cell gets the number of its section; otherwise none;
-//  - facet markers: when the zone has BC_t nodes, each facet gets the number of the first BC
+//  - cell markers: from a CellCenter FlowSolution_t "CellMarker" holding just the integer
+//    array "CellMarker" (as written above); otherwise, when the cells come from more than one
+//    section, each cell gets the number of its section; otherwise none;
+//  - facet markers: when BC_t nodes list facets, each facet gets the number of the first BC
 //    that lists it (facets in no BC get 0). A BC lists elements by PointRange, PointList,
 //    ElementRange or ElementList at FaceCenter/EdgeCenter, or vertices at Vertex (a facet
-//    then belongs to it when all its vertices do). With no BC, each facet gets the number of
+//    then belongs to it when all its vertices do). Otherwise each facet gets the number of
 //    its section;
 //  - numbers: when the names of all the BCs (or sections) end in an integer ("marker_3",
 //    "wall2", "marker_-1") and these integers are distinct, those; otherwise their positions,
 //    1, 2, ..., in file order (Families are not used);
-//  - FlowSolution_t at Vertex and CellCenter become vert_fields and cell_fields (any data
-//    type, read as double): names recombined as written above (complete sets of <name>XX..
-//    first, then <name>X, <name>Y (, <name>Z), then <name>_1.. <name>_n with n >= 2); solutions
-//    at other locations, with rind or with point sets are skipped; cell-centred values follow
-//    the cells' order;
+//  - FlowSolution_t at Vertex and CellCenter become vert_fields and cell_fields (Integer,
+//    LongInteger, RealSingle and RealDouble arrays, read as double; other types are skipped):
+//    names recombined as written above (complete sets of <name>XX.. first, then <name>X,
+//    <name>Y (, <name>Z), then <name>_1.. <name>_n with n >= 2), a name already taken by an
+//    earlier solution prefixed with "<solution>_"; solutions at other locations or on point
+//    sets are skipped; arrays not sized #vertices or #cells (rind included) are an error;
+//    cell-centred values follow the cells' order;
 //  - orientation is normalized as for Medit and Gmsh (cells positive, facets facing the
 //    domain, core/topology.hpp); a facet that is not on the boundary of the cells is an error;
-//  - every problem (a missing or non-CGNS file, several bases or zones, a structured zone,
-//    missing coordinates, an index out of range, NaN or Inf) is an InputError naming the file
-//    and the node path, e.g. "Base/Zone/Elements_QUAD".
+//  - every problem (a missing file, a non-CGNS or damaged one, with the CGNS library's own
+//    message, several bases or zones, a structured zone, missing coordinates, an index out of
+//    range, an element in two sections, NaN or Inf) is an InputError naming the file and the
+//    node path, e.g. "Base/Zone/Elements_QUAD".
 // The CGNS library keeps global state: calls here are serialized by a mutex.
 #include <aftmesh/solver_io/medit.hpp>  // AnyMesh
 
