@@ -1,4 +1,5 @@
 #include <aftmesh/core/error.hpp>
+#include <aftmesh/solver_io/cgns.hpp>
 #include <aftmesh/solver_io/gmsh.hpp>
 #include <aftmesh/solver_io/hdf5_mesh.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
@@ -30,8 +31,9 @@ AnyMesh read_mesh(const std::string& path) {
   if (ext == ".msh") return read_gmsh(path);
   if (ext == ".h5") return read_hdf5_mesh(path);
   if (ext == ".xdmf") return read_xdmf(path);
+  if (ext == ".cgns") return read_cgns(path);
   if (ext == ".vtu") throw InputError(path, "", "reading .vtu is not supported");
-  unsupported(path, "read", ".mesh, .msh, .h5, .xdmf");
+  unsupported(path, "read", ".mesh, .msh, .h5, .xdmf, .cgns");
 }
 
 template <int Dim>
@@ -43,7 +45,8 @@ void write_mesh(const std::string& path, const SimplexMesh<Dim>& mesh) {
   if (ext == ".h5") return write_hdf5_mesh(path, mesh);
   if (ext == ".xdmf")
     return write_hdf5_mesh(std::filesystem::path(path).replace_extension(".h5").string(), mesh);
-  unsupported(path, "write", ".mesh, .msh, .vtu, .h5, .xdmf");
+  if (ext == ".cgns") return write_cgns(path, mesh);
+  unsupported(path, "write", ".mesh, .msh, .vtu, .h5, .xdmf, .cgns");
 }
 
 template void write_mesh<2>(const std::string&, const SimplexMesh<2>&);

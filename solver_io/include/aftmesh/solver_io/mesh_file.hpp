@@ -9,7 +9,7 @@
 //   .xdmf  XDMF 3 + HDF5 (or inline XML data): read, as dolfinx 0.5 and ParaView/meshio write
 //          it, with mesh tags as markers and functions as fields (xdmf.hpp); writing foo.xdmf
 //          writes foo.h5 + foo.xdmf + foo_facets.xdmf, as writing foo.h5 does
-// Coming with #5: .cgns.
+//   .cgns  CGNS (HDF5): read and write, markers and fields (cgns.hpp)
 #include <aftmesh/solver_io/medit.hpp>
 
 #include <string>
