@@ -336,13 +336,15 @@ class Generator {
     const double height = std::sqrt(std::max(delta1 * delta1 - 0.25 * length * length, 0.0));
     const Vec p1 = height * n;
     // Relevant points: front nodes in a circle around M (see the departures above): every node
-    // the steps below look at lies within height + delta1 of M in normalized space, a disc
-    // that T^-1 maps into the circle of (height + delta1) |T^-1|_2 around M.
+    // the steps below look at lies within height + r of M in normalized space, a disc that
+    // T^-1 maps into the circle of (height + r) |T^-1|_2 around M. r: delta1 in the recovery
+    // search (times widen); in the normal one candidate nodes lie within node_radius delta1 of
+    // P1 and the crowding test of new points (at most P1 itself) looks 0.5 around them.
     const double frobenius2 = t_inv.squaredNorm(), det = t_inv.determinant();
     const double spectral = std::sqrt(
         0.5 * (frobenius2 + std::sqrt(std::max(frobenius2 * frobenius2 - 4 * det * det, 0.0))));
-    double radius = 1.05 * (height + delta1) * spectral;
-    if (wide) radius *= widen;
+    const double radius = wide ? 1.05 * (height + delta1) * spectral * widen
+                               : 1.05 * (height + std::max(node_radius * delta1, 0.5)) * spectral;
     std::vector<Candidate>& candidates = candidates_;
     std::vector<Vec>& nearby = nearby_;  // relevant nodes in normalized space (proximity test)
     candidates.clear();

@@ -54,6 +54,7 @@ class BucketGrid {
       o.first[k] = index(min[k], k);
       o.last[k] = index(max[k], k);
     }
+    o.entries = no_id;
     for_cells(o.first, o.last, [&](std::size_t c) {
       Id e;  // an entry from the pool: no allocation per bucket
       if (free_ != no_id) {
@@ -62,9 +63,13 @@ class BucketGrid {
       } else {
         e = static_cast<Id>(entries_.size());
         entries_.emplace_back();
+        links_.emplace_back();
       }
       entries_[e] = {object, head_[c], min, max};
+      links_[e] = {no_id, o.entries, static_cast<Id>(c)};
+      if (head_[c] != no_id) links_[head_[c]].prev = e;
       head_[c] = e;
+      o.entries = e;
     });
     ++size_;
   }
@@ -72,16 +77,21 @@ class BucketGrid {
   bool erase(Id object) {
     if (!contains(object)) return false;
     Object& o = objects_[object];
-    for_cells(o.first, o.last, [&](std::size_t c) {
-      for (Id* link = &head_[c]; *link != no_id; link = &entries_[*link].next)
-        if (entries_[*link].object == object) {
-          const Id e = *link;
-          *link = entries_[e].next;
-          entries_[e].next = free_;
-          free_ = e;
-          break;
-        }
-    });
+    // Unlinked through the object's own chain of entries: no walk along the buckets, which
+    // near a graded front's small sides hold dozens of entries.
+    for (Id e = o.entries; e != no_id;) {
+      const Link l = links_[e];
+      const Id next = entries_[e].next;
+      if (l.prev == no_id) {
+        head_[l.cell] = next;
+      } else {
+        entries_[l.prev].next = next;
+      }
+      if (next != no_id) links_[next].prev = l.prev;
+      entries_[e].next = free_;
+      free_ = e;
+      e = l.sibling;
+    }
     o.live = false;
     --size_;
     return true;
@@ -118,6 +128,7 @@ class BucketGrid {
   struct Object {
     Vec min{}, max{};
     std::array<long, Dim> first{}, last{};
+    Id entries = no_id;  // its entries, chained through Link::sibling
     bool live = false;
   };
 
@@ -171,8 +182,14 @@ class BucketGrid {
     Id object = no_id, next = no_id;
     Vec min{}, max{};
   };
+  // Beside each entry, what only erase() needs (kept apart so that queries read less): the
+  // previous entry in its bucket, the object's next entry, and the bucket.
+  struct Link {
+    Id prev = no_id, sibling = no_id, cell = no_id;
+  };
   std::vector<Id> head_;
   std::vector<Entry> entries_;
+  std::vector<Link> links_;
   Id free_ = no_id;
   std::vector<Object> objects_;
   std::size_t size_ = 0;
