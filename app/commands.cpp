@@ -122,7 +122,7 @@ void add_mesh_command(CLI::App& app, Run& run) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("mesh", "Mesh a 2D domain with the advancing front (17.3.11)");
   cmd->add_option("DOMAIN", o->domain, "Domain file (.json, docs/domain.md)")->required();
-  cmd->add_option("-o,--output", o->output, "Mesh to write (.mesh, .msh, .vtu)")->required();
+  cmd->add_option("-o,--output", o->output, "Mesh to write (.mesh, .msh, .vtu, .h5, .xdmf, .cgns)")->required();
   cmd->add_option("--size", o->size, "Override the spacing with a uniform isotropic size H")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--timings", o->timings,
@@ -219,7 +219,7 @@ void add_quality_command(CLI::App& app, Run& run) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "quality", "Check a mesh's validity and print its quality statistics (17.3.15)");
-  cmd->add_option("MESH", o->mesh, "Mesh file (.mesh, .msh)")->required();
+  cmd->add_option("MESH", o->mesh, "Mesh file (.mesh, .msh, .h5, .xdmf, .cgns)")->required();
   CLI::Option* size =
       cmd->add_option("--size", o->size, "Measure against a uniform isotropic size H")
           ->type_name("H")
@@ -305,7 +305,7 @@ void add_plot_command(CLI::App& app, Run& run) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("plot", "Draw a mesh to a picture (.png, .svg, .pdf)");
-  cmd->add_option("MESH", o->mesh, "Mesh file (.mesh, .msh)")->required();
+  cmd->add_option("MESH", o->mesh, "Mesh file (.mesh, .msh, .h5, .xdmf, .cgns)")->required();
   cmd->add_option("-o,--output", o->output, "Picture to write (.png, .svg or .pdf)")->required();
   cmd->add_option("--width", o->plot.width, "Width in pixels")
       ->default_val(1200)
