@@ -7,6 +7,10 @@
 #include <aftmesh/solver_io/xdmf.hpp>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "hdf5_file.hpp"
 
 namespace aftmesh {
 namespace {
@@ -23,6 +27,28 @@ std::string extension(const std::string& path) {
                        "' files (supported: " + supported + ")");
 }
 
+// The .h5 of an .xdmf that write_hdf5_mesh wrote (foo.xdmf beside foo.h5 in our format,
+// which it references), or "". Such a file is read through its .h5: the XDMF holds the cell
+// markers as a plain attribute and the facets only in foo_facets.xdmf.
+std::string native_hdf5_of(const std::string& xdmf) {
+  const std::filesystem::path h5 = std::filesystem::path(xdmf).replace_extension(".h5");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(h5, ec)) return "";
+  std::ifstream in(xdmf, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (text.str().find(h5.filename().string() + ":/Mesh/coordinates") == std::string::npos)
+    return "";
+  try {
+    const h5::File f = h5::File::open(h5.string());
+    if (!f.has_attribute("/", "format") || f.read_string_attribute("/", "format") != "aftmesh")
+      return "";
+  } catch (const InputError&) {
+    return "";  // not ours after all: the XDMF reader says what is wrong
+  }
+  return h5.string();
+}
+
 }  // namespace
 
 AnyMesh read_mesh(const std::string& path) {
@@ -30,7 +56,10 @@ AnyMesh read_mesh(const std::string& path) {
   if (ext == ".mesh") return read_medit(path);
   if (ext == ".msh") return read_gmsh(path);
   if (ext == ".h5") return read_hdf5_mesh(path);
-  if (ext == ".xdmf") return read_xdmf(path);
+  if (ext == ".xdmf") {
+    const std::string h5 = native_hdf5_of(path);
+    return h5.empty() ? read_xdmf(path) : read_hdf5_mesh(h5);
+  }
   if (ext == ".cgns") return read_cgns(path);
   if (ext == ".vtu") throw InputError(path, "", "reading .vtu is not supported");
   unsupported(path, "read", ".mesh, .msh, .h5, .xdmf, .cgns");

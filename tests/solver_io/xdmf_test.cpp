@@ -543,5 +543,31 @@ TEST_F(XdmfTest, MeshByName) {
   EXPECT_EQ(std::get<Mesh2>(read_xdmf(fixtures + "square.xdmf", named)).num_cells(), 128u);
 }
 
+// An .xdmf that we wrote reads back whole through read_mesh (its .h5), markers included; the
+// XDMF reader alone reads the same mesh from it.
+TEST_F(XdmfTest, OurOwnXdmfReadsBackWhole) {
+  Mesh2 m;
+  for (const auto& p :
+       {Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0), Eigen::Vector2d(1, 1), Eigen::Vector2d(0, 1)})
+    m.add_vertex(p);
+  m.add_cell({0, 1, 2}, 3);
+  m.add_cell({0, 2, 3}, 4);
+  const int markers[4] = {1, 2, 3, 4};
+  for (Id f = 0; f < 4; ++f) m.add_facet({f, (f + 1) % 4}, markers[f]);
+  m.vert_fields.push_back({"u", FieldKind::scalar, 1, {0.1, 0.2, 0.3, 0.4}});
+  write_mesh(path("ours.xdmf"), m);
+  const Mesh2 back = std::get<Mesh2>(read_mesh(path("ours.xdmf")));
+  EXPECT_EQ(back.coords, m.coords);
+  EXPECT_EQ(back.cell2vert, m.cell2vert);
+  EXPECT_EQ(back.cell_marker, m.cell_marker);
+  EXPECT_EQ(back.facet_marker, m.facet_marker);
+  ASSERT_EQ(back.vert_fields.size(), 1u);
+  EXPECT_EQ(back.vert_fields[0].values, m.vert_fields[0].values);
+  const Mesh2 via_xdmf = std::get<Mesh2>(read_xdmf(path("ours.xdmf")));
+  EXPECT_EQ(via_xdmf.coords, m.coords);
+  EXPECT_EQ(via_xdmf.num_cells(), 2u);
+  EXPECT_EQ(via_xdmf.num_facets(), 4u);
+}
+
 }  // namespace
 }  // namespace aftmesh
