@@ -17,6 +17,7 @@
 #include <limits>
 #include <numeric>
 #include <string_view>
+#include <tuple>
 #include <unordered_map>
 #include <vector>
 
@@ -158,6 +159,16 @@ class TagMap {
   std::unordered_map<std::uint64_t, Id> sparse_;
 };
 
+// A $NodeData or $ElementData section as read: the tag and the values of each entry.
+struct DataBlock {
+  std::string name;
+  bool nodes = true;  // $NodeData, else $ElementData
+  int components = 1;
+  std::vector<std::uint64_t> tags;
+  std::vector<double> values;  // components per tag
+  std::string place;           // of the section header, for messages
+};
+
 // The elements of one kind (lines, triangles or tetrahedra) as read: tag, nodes, marker.
 struct ElementList {
   std::vector<std::uint64_t> tags;
@@ -294,6 +305,11 @@ class MshReader {
 
   void mesh_format();
   void physical_names();
+  void data(bool nodes);
+  std::string string_tag();
+  template <int D>
+  void attach_fields(SimplexMesh<D>& mesh, const std::vector<Id>& vertex,
+                     const std::vector<Id>& cell_order) const;
   void entities();
   void nodes41();
   void nodes2();
@@ -327,6 +343,7 @@ class MshReader {
   std::string first_z_place_;
   std::array<ElementList, 3> elements_;  // lines, triangles, tetrahedra
   std::string elements_place_;           // of the $Elements header
+  std::vector<DataBlock> data_;          // $NodeData and $ElementData, in file order
 };
 
 void MshReader::skip_section(const std::string& name) {
@@ -611,6 +628,157 @@ void MshReader::elements2() {
   expect_end("Elements");
 }
 
+// A string tag: a quoted string to the end of its line (ASCII, also in binary files).
+std::string MshReader::string_tag() {
+  std::string_view t;
+  if (!next_token(t)) fail("unexpected end of file, expected a string tag");
+  if (t[0] != '"') return std::string(t);
+  pos_ = mark_ + 1;
+  const std::size_t close = text_.find_first_of("\"\n", pos_);
+  if (close == std::string_view::npos || text_[close] != '"') fail("unterminated string tag");
+  std::string name(text_.substr(pos_, close - pos_));
+  pos_ = close + 1;
+  return name;
+}
+
+// $NodeData / $ElementData (4.1 and 2.2): string tags (the first is the name), real tags (the
+// time), integer tags (time step, components, number of entries[, partition]), then per entry
+// its tag and values; tags are int32 in binary files, as Gmsh writes them (not size_t).
+void MshReader::data(bool nodes) {
+  const char* section = nodes ? "NodeData" : "ElementData";
+  DataBlock block;
+  block.nodes = nodes;
+  block.place = place();
+  const long long num_strings = ascii_number<long long>("a number of string tags");
+  if (num_strings < 0 || num_strings > 1000)
+    fail("bad number of string tags " + std::to_string(num_strings));
+  for (long long i = 0; i < num_strings; ++i) {
+    std::string s = string_tag();
+    if (i == 0) block.name = std::move(s);
+  }
+  const long long num_reals = ascii_number<long long>("a number of real tags");
+  if (num_reals < 0 || num_reals > 1000)
+    fail("bad number of real tags " + std::to_string(num_reals));
+  for (long long i = 0; i < num_reals; ++i) ascii_number<double>("a real tag");
+  const long long num_ints = ascii_number<long long>("a number of integer tags");
+  if (num_ints < 3 || num_ints > 1000)
+    fail("bad number of integer tags " + std::to_string(num_ints) +
+         " (the time step, the number of components and of entries are needed)");
+  long long ints[3] = {0, 0, 0};
+  for (long long i = 0; i < num_ints; ++i) {
+    const long long v = ascii_number<long long>("an integer tag");
+    if (i < 3) ints[i] = v;
+  }
+  if (ints[1] < 1 || ints[1] > 1024)
+    fail("bad number of components " + std::to_string(ints[1]) + " in $" + section);
+  block.components = int(ints[1]);
+  const std::size_t record = binary_ ? 4 + 8 * std::size_t(block.components) : 2;
+  if (ints[2] < 0 || std::uint64_t(ints[2]) > left() / record)
+    fail("bad number of entries " + std::to_string(ints[2]) + " in $" + section +
+         ": more than the rest of the file holds");
+  const std::size_t n = std::size_t(ints[2]);
+  if (binary_) end_of_header_line();
+  block.tags.reserve(n);
+  block.values.reserve(n * std::size_t(block.components));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (binary_) {
+      const std::int32_t tag = binary_value<std::int32_t>("a tag");
+      if (tag <= 0) fail("tag " + std::to_string(tag) + " in $" + section + " (tags start at 1)");
+      block.tags.push_back(std::uint64_t(tag));
+    } else {
+      block.tags.push_back(tag_value("a tag"));
+    }
+    for (int k = 0; k < block.components; ++k) {
+      const double x = double_value("a value");
+      if (!std::isfinite(x))
+        fail("value of " + std::string(nodes ? "node " : "element ") +
+             std::to_string(block.tags.back()) + " in $" + section + " is not finite");
+      block.values.push_back(x);
+    }
+  }
+  expect_end(section);
+  // Several sections of one name (time steps): the last one wins.
+  std::erase_if(data_,
+                [&](const DataBlock& d) { return d.nodes == nodes && d.name == block.name; });
+  data_.push_back(std::move(block));
+}
+
+// The fields of $NodeData and $ElementData on the vertices and cells built. Components:
+// 1 is a scalar; 3 a vector (in 2D: when every z is 0, else kind other); 9 a symmetric tensor
+// when symmetric (and, in 2D, zero in the z row and column), else kind other; any other number
+// is kind other.
+template <int D>
+void MshReader::attach_fields(SimplexMesh<D>& mesh, const std::vector<Id>& vertex,
+                              const std::vector<Id>& cell_order) const {
+  if (data_.empty()) return;
+  const ElementList& cells = elements_[D == 3 ? 2 : 1];
+  std::unordered_map<std::uint64_t, Id> cell_of_tag;
+  for (std::size_t j = 0; j < cell_order.size(); ++j)
+    cell_of_tag.emplace(cells.tags[cell_order[j]], Id(j));
+  for (const DataBlock& block : data_) {
+    const int nc = block.components;
+    const std::size_t count = block.nodes ? mesh.num_verts() : mesh.num_cells();
+    std::vector<double> values(count * std::size_t(nc));
+    std::vector<bool> seen(count, false);
+    for (std::size_t i = 0; i < block.tags.size(); ++i) {
+      Id at = no_id;
+      if (block.nodes) {
+        const Id node = node_index_.find(block.tags[i]);
+        if (node == no_id)
+          throw InputError(path_, block.place,
+                           "$NodeData '" + block.name + "': node " + std::to_string(block.tags[i]) +
+                               " is not in $Nodes");
+        at = vertex[node];  // no_id: a node that no cell or facet uses
+      } else {
+        const auto it = cell_of_tag.find(block.tags[i]);
+        if (it != cell_of_tag.end()) at = it->second;  // else a facet or point: not kept
+      }
+      if (at == no_id) continue;
+      seen[at] = true;
+      std::copy_n(block.values.begin() + long(i * nc), nc, values.begin() + long(at) * nc);
+    }
+    const auto missing = std::find(seen.begin(), seen.end(), false);
+    if (missing != seen.end())
+      throw InputError(path_, block.place,
+                       std::string(block.nodes ? "$NodeData '" : "$ElementData '") + block.name +
+                           "' has no value for " + (block.nodes ? "vertex " : "cell ") +
+                           std::to_string(missing - seen.begin()) + " (of " +
+                           std::to_string(count) + ")");
+    Field f{block.name, FieldKind::other, nc, {}};
+    auto entry = [&](std::size_t e, int k) { return values[e * nc + k]; };
+    if (nc == 1) {
+      f.kind = FieldKind::scalar;
+    } else if (nc == 3) {
+      bool planar = true;
+      for (std::size_t e = 0; e < count && planar; ++e) planar = entry(e, 2) == 0;
+      f.kind = D == 3 || planar ? FieldKind::vector : FieldKind::other;
+    } else if (nc == 9) {
+      bool symmetric = true;
+      for (std::size_t e = 0; e < count && symmetric; ++e) {
+        symmetric =
+            entry(e, 1) == entry(e, 3) && entry(e, 2) == entry(e, 6) && entry(e, 5) == entry(e, 7);
+        if (D == 2)
+          symmetric = symmetric && entry(e, 2) == 0 && entry(e, 5) == 0 && entry(e, 8) == 0;
+      }
+      if (symmetric) f.kind = FieldKind::symmetric_tensor;
+    }
+    if (f.kind == FieldKind::vector) {
+      f.components = D;
+      for (std::size_t e = 0; e < count; ++e)
+        for (int k = 0; k < D; ++k) f.values.push_back(entry(e, k));
+    } else if (f.kind == FieldKind::symmetric_tensor) {
+      f.components = symmetric_components(D);
+      for (std::size_t e = 0; e < count; ++e) {  // xx, xy, yy[, xz, yz, zz]
+        f.values.insert(f.values.end(), {entry(e, 0), entry(e, 1), entry(e, 4)});
+        if (D == 3) f.values.insert(f.values.end(), {entry(e, 2), entry(e, 5), entry(e, 8)});
+      }
+    } else {
+      f.values = std::move(values);
+    }
+    (block.nodes ? mesh.vert_fields : mesh.cell_fields).push_back(std::move(f));
+  }
+}
+
 void MshReader::parse() {
   std::string_view t;
   for (;;) {
@@ -645,7 +813,12 @@ void MshReader::parse() {
       elements_place_ = place();
       v41_ ? elements41() : elements2();
     } else {
-      skip_section(name);  // $Periodic, $NodeData, $ElementData, ... (Gmsh ignores unknown ones)
+      if (name == "NodeData" || name == "ElementData") {
+        if (!seen_nodes_) fail("$" + name + " before $Nodes");
+        data(name == "NodeData");
+      } else {
+        skip_section(name);  // $Periodic, $ElementNodeData, ... (Gmsh ignores unknown ones)
+      }
     }
     section_.clear();
   }
@@ -718,7 +891,7 @@ AnyMesh MshReader::build() {
       }
       return order;
     };
-    copy(cells, D + 1, mesh.cell2vert, mesh.cell_marker);
+    const std::vector<Id> cell_order = copy(cells, D + 1, mesh.cell2vert, mesh.cell_marker);
     if (std::all_of(mesh.cell_marker.begin(), mesh.cell_marker.end(), [](int m) { return m == 0; }))
       mesh.cell_marker.clear();
     const std::vector<Id> facet_order = copy(facets, D, mesh.facet2vert, mesh.facet_marker);
@@ -742,6 +915,7 @@ AnyMesh MshReader::build() {
                            " is not on the boundary of the cells (" +
                            std::to_string(fix.facets_not_on_boundary) + " such elements)");
     }
+    attach_fields(mesh, vertex, cell_order);
     return std::move(mesh);
   };
   if (volume) {
@@ -809,7 +983,48 @@ Entities group_by_marker(const SimplexMesh<Dim>& mesh, Id count, const Id* verts
   return e;
 }
 
+// The cell that each facet bounds (no_id for a facet on no cell).
+template <int Dim>
+std::vector<Id> cell_of_each_facet(const SimplexMesh<Dim>& mesh) {
+  using Key = std::array<Id, Dim>;
+  std::vector<std::pair<Key, Id>> faces;
+  faces.reserve(std::size_t(mesh.num_cells()) * (Dim + 1));
+  for (Id c = 0; c < mesh.num_cells(); ++c) {
+    const auto v = mesh.cell(c);
+    for (int skip = 0; skip <= Dim; ++skip) {
+      Key k;
+      for (int i = 0, j = 0; i <= Dim; ++i)
+        if (i != skip) k[j++] = v[i];
+      std::sort(k.begin(), k.end());
+      faces.emplace_back(k, c);
+    }
+  }
+  std::sort(faces.begin(), faces.end());
+  std::vector<Id> cell(mesh.num_facets(), no_id);
+  for (Id f = 0; f < mesh.num_facets(); ++f) {
+    Key k;
+    std::copy_n(mesh.facet(f).begin(), Dim, k.begin());
+    std::sort(k.begin(), k.end());
+    const auto it = std::lower_bound(faces.begin(), faces.end(), std::pair<Key, Id>(k, 0));
+    if (it != faces.end() && it->first == k) cell[f] = it->second;
+  }
+  return cell;
+}
+
 }  // namespace
+
+bool gmsh_holds(const Field& f, int dim) {
+  switch (f.kind) {
+    case FieldKind::scalar:
+      return f.components == 1;
+    case FieldKind::vector:
+      return f.components == dim;
+    case FieldKind::symmetric_tensor:
+      return f.components == symmetric_components(dim);
+    default:
+      return false;
+  }
+}
 
 AnyMesh read_gmsh(const std::string& path) {
   const MappedFile file(path);
@@ -830,6 +1045,16 @@ void write_gmsh(const std::string& path, const SimplexMesh<Dim>& mesh, GmshForma
       if (v >= nv)
         throw WorkError(path + ": cannot write: vertex index " + std::to_string(v) +
                         " out of range");
+
+  for (const auto& [fields, count, what] :
+       {std::tuple(&mesh.vert_fields, nv, "vertex"), std::tuple(&mesh.cell_fields, nc, "cell")})
+    for (const Field& field : *fields)
+      if (gmsh_holds(field, Dim) && field.values.size() != std::size_t(count) * field.components)
+        throw WorkError(path + ": cannot write: " + what + " field '" + field.name + "' has " +
+                        std::to_string(field.values.size()) + " values for " +
+                        std::to_string(count) + " entities");
+  if (std::uint64_t(nf) + nc > std::uint64_t(std::numeric_limits<std::int32_t>::max()))
+    throw WorkError(path + ": cannot write: more elements than Gmsh's int32 data tags hold");
 
   Entities facets = group_by_marker(mesh, nf, mesh.facet2vert.data(), Dim,
                                     [&](Id f) { return mesh.facet_marker[f]; });
@@ -952,6 +1177,78 @@ void write_gmsh(const std::string& path, const SimplexMesh<Dim>& mesh, GmshForma
   write_blocks(cells, Dim, Dim == 2 ? 2 : 4, mesh.cell2vert, Dim + 1, std::uint64_t(nf) + 1);
   end_binary();
   out.text("$EndElements\n");
+
+  // Fields: one $NodeData or $ElementData each, tags as above (int32 in binary files, as
+  // Gmsh reads them), values padded to 1, 3 or 9 components. entries: (tag, index of the value).
+  using Entries = std::vector<std::pair<std::uint64_t, Id>>;
+  auto write_data = [&](const char* section, const Field& field, const Entries& entries) {
+    std::string name = field.name;
+    for (char& c : name)
+      if (c == '"' || c == '\n' || c == '\r') c = c == '"' ? '\'' : ' ';
+    const int width = field.kind == FieldKind::scalar ? 1 : field.kind == FieldKind::vector ? 3 : 9;
+    out.text("$");
+    out.text(section);
+    out.text("\n1\n\"");
+    out.text(name);
+    out.text("\"\n1\n0\n3\n0\n");
+    out.number(width);
+    out.put('\n');
+    out.number(entries.size());
+    out.put('\n');
+    for (const auto& [tag, i] : entries) {
+      const double* x = field.values.data() + std::size_t(i) * field.components;
+      double v[9] = {};
+      if (width == 1) {
+        v[0] = x[0];
+      } else if (width == 3) {
+        std::copy_n(x, Dim, v);
+      } else {  // xx, xy, yy[, xz, yz, zz] -> the full tensor, row by row
+        v[0] = x[0];
+        v[1] = v[3] = x[1];
+        v[4] = x[2];
+        if (Dim == 3) {
+          v[2] = v[6] = x[3];
+          v[5] = v[7] = x[4];
+          v[8] = x[5];
+        }
+      }
+      if (bin) {
+        out.binary(std::int32_t(tag));
+        for (int k = 0; k < width; ++k) out.binary(v[k]);
+      } else {
+        out.number(tag);
+        for (int k = 0; k < width; ++k) {
+          out.put(' ');
+          out.number(v[k]);
+        }
+        out.put('\n');
+      }
+    }
+    end_binary();
+    out.text("$End");
+    out.text(section);
+    out.put('\n');
+  };
+  if (std::any_of(mesh.vert_fields.begin(), mesh.vert_fields.end(),
+                  [](const Field& field) { return gmsh_holds(field, Dim); })) {
+    Entries entries(nv);
+    for (Id v = 0; v < nv; ++v) entries[v] = {std::uint64_t(v) + 1, v};
+    for (const Field& field : mesh.vert_fields)
+      if (gmsh_holds(field, Dim)) write_data("NodeData", field, entries);
+  }
+  if (std::any_of(mesh.cell_fields.begin(), mesh.cell_fields.end(),
+                  [](const Field& field) { return gmsh_holds(field, Dim); })) {
+    // Every element in file order: meshio reads an $ElementData as one value per element of
+    // its blocks; a facet carries the value of its cell.
+    const std::vector<Id> cell_of_facet = cell_of_each_facet(mesh);
+    Entries entries;
+    entries.reserve(std::size_t(nf) + nc);
+    for (Id i : facets.order)
+      if (cell_of_facet[i] != no_id) entries.emplace_back(std::uint64_t(i) + 1, cell_of_facet[i]);
+    for (Id c : cells.order) entries.emplace_back(std::uint64_t(nf) + 1 + c, c);
+    for (const Field& field : mesh.cell_fields)
+      if (gmsh_holds(field, Dim)) write_data("ElementData", field, entries);
+  }
   const bool ok = out.finish() && std::ferror(f) == 0;
   if (std::fclose(f) != 0 || !ok) throw WorkError(path + ": write failed");
   file.commit();

@@ -5,8 +5,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -14,77 +12,13 @@
 #include <type_traits>
 #include <vector>
 
+#include "medit_tokens.hpp"
+
 namespace aftmesh {
 namespace {
 
-// Whitespace-separated tokens with their line numbers; '#' starts a comment to the line end.
-class Tokens {
- public:
-  Tokens(std::string path, std::string text) : path_(std::move(path)), text_(std::move(text)) {}
-
-  bool next(std::string_view& token) {
-    for (;;) {
-      while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) {
-        if (text_[pos_] == '\n') ++line_;
-        ++pos_;
-      }
-      if (pos_ < text_.size() && text_[pos_] == '#') {
-        while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
-        continue;
-      }
-      break;
-    }
-    if (pos_ >= text_.size()) return false;
-    const std::size_t start = pos_;
-    while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
-    token = std::string_view(text_).substr(start, pos_ - start);
-    return true;
-  }
-
-  [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(path_, "line " + std::to_string(line_), what);
-  }
-
-  std::string_view expect(const char* what) {
-    std::string_view t;
-    if (!next(t)) fail(std::string("unexpected end of file, expected ") + what);
-    return t;
-  }
-  double real(const char* what) {
-    const std::string_view t = expect(what);
-    double x;
-    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), x);
-    if (ec != std::errc() || end != t.data() + t.size())
-      fail("expected " + std::string(what) + ", found '" + std::string(t) + "'");
-    return x;
-  }
-  long long integer(const char* what) {
-    const std::string_view t = expect(what);
-    long long x;
-    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), x);
-    if (ec != std::errc() || end != t.data() + t.size())
-      fail("expected " + std::string(what) + ", found '" + std::string(t) + "'");
-    return x;
-  }
-  std::size_t count(const char* section) {
-    const long long n = integer("a count");
-    if (n < 0 || n > (1ll << 31))
-      fail(std::string("bad count ") + std::to_string(n) + " for " + section);
-    return std::size_t(n);
-  }
-
- private:
-  std::string path_;
-  std::string text_;
-  std::size_t pos_ = 0;
-  int line_ = 1;
-};
-
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
+using detail::lower;
+using Tokens = detail::MeditTokens;
 
 // Sections that aftmesh reads past: name and integers per record (-1: dimension reals).
 struct Skipped {

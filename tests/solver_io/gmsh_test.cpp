@@ -13,6 +13,7 @@
 #include <map>
 #include <sstream>
 
+#include "sample_fields.hpp"
 #include "structured_mesh.hpp"
 
 namespace aftmesh {
@@ -265,6 +266,154 @@ TEST_F(GmshTest, RoundTrip3dAsciiAndBinaryIsExact) {
     ASSERT_TRUE(std::holds_alternative<Mesh3>(any));
     expect_same(std::get<Mesh3>(any), m);
   }
+}
+
+// The fields a .msh holds (all but kind other), bit for bit, with their kinds.
+template <int Dim>
+void expect_msh_fields(const SimplexMesh<Dim>& r, const SimplexMesh<Dim>& m) {
+  ASSERT_EQ(r.vert_fields.size(), 3u);  // "other" is not written
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(r.vert_fields[i].name, m.vert_fields[i].name);
+    EXPECT_EQ(r.vert_fields[i].kind, m.vert_fields[i].kind) << m.vert_fields[i].name;
+    EXPECT_EQ(r.vert_fields[i].components, m.vert_fields[i].components);
+    EXPECT_EQ(r.vert_fields[i].values, m.vert_fields[i].values) << m.vert_fields[i].name;
+  }
+  ASSERT_EQ(r.cell_fields.size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(r.cell_fields[i].name, m.cell_fields[i].name);
+    EXPECT_EQ(r.cell_fields[i].kind, m.cell_fields[i].kind);
+    EXPECT_EQ(r.cell_fields[i].values, m.cell_fields[i].values) << m.cell_fields[i].name;
+  }
+}
+
+TEST_F(GmshTest, FieldsRoundTripAsciiAndBinaryExactly) {
+  Mesh2 m = test::square_mesh(5);
+  test::jiggle(m, 0.03, 4);
+  mark(m);  // cells grouped by entity: $ElementData must follow the cell tags, not file order
+  test::add_sample_fields(m);
+  Mesh3 c = test::cube_mesh(2);
+  test::jiggle(c, 0.02, 8);
+  mark(c);
+  test::add_sample_fields(c);
+  for (GmshFormat format : {GmshFormat::ascii, GmshFormat::binary}) {
+    SCOPED_TRACE(format == GmshFormat::ascii ? "ascii" : "binary");
+    write_gmsh(path("square.msh"), m, format);
+    const Mesh2 r = std::get<Mesh2>(read_mesh(path("square.msh")));
+    expect_same(r, m);
+    expect_msh_fields(r, m);
+    write_gmsh(path("cube.msh"), c, format);
+    const Mesh3 rc = std::get<Mesh3>(read_mesh(path("cube.msh")));
+    expect_same(rc, c);
+    expect_msh_fields(rc, c);
+  }
+}
+
+TEST_F(GmshTest, FieldSectionsAreWhatGmshExpects) {
+  Mesh2 m;
+  m.add_vertex({0, 0});
+  m.add_vertex({1, 0});
+  m.add_vertex({0, 1});
+  m.add_cell({0, 1, 2});
+  m.add_facet({0, 1}, 1);
+  m.add_facet({1, 2}, 1);
+  m.add_facet({2, 0}, 2);
+  m.vert_fields = {{"u", FieldKind::vector, 2, {1, 2, 3, 4, 5, 6}}};
+  m.cell_fields = {{"m \"x\"", FieldKind::symmetric_tensor, 3, {1, 2, 3}}};
+  write_mesh(path("one.msh"), m);
+  const std::string text = read_text("one.msh");
+  EXPECT_NE(text.find("$EndElements\n"
+                      "$NodeData\n1\n\"u\"\n1\n0\n3\n0\n3\n3\n1 1 2 0\n2 3 4 0\n3 5 6 0\n"
+                      "$EndNodeData\n"
+                      "$ElementData\n1\n\"m 'x'\"\n1\n0\n3\n0\n9\n4\n1 1 2 0 2 3 0 0 0 0\n"
+                      "2 1 2 0 2 3 0 0 0 0\n3 1 2 0 2 3 0 0 0 0\n4 1 2 0 2 3 0 0 0 0\n"
+                      "$EndElementData\n"),
+            std::string::npos)
+      << text;
+}
+
+TEST_F(GmshTest, ReadsFieldsOf22AndOfEveryElement) {
+  // MSH 2.2: $NodeData with a partition tag; $ElementData over all elements as meshio writes
+  // it (lines too: read past); a 9-component value that is not symmetric (kind other); two
+  // time steps of one view (the last kept).
+  const std::string text = std::string(R"($MeshFormat
+2.2 0 8
+$EndMeshFormat
+$Nodes
+3
+1 0 0 0
+2 1 0 0
+3 0 1 0
+$EndNodes
+$Elements
+2
+1 1 2 7 1 1 2
+2 2 2 3 1 1 2 3
+$EndElements
+$NodeData
+1
+"T"
+1
+0.0
+4
+0
+1
+3
+0
+1 1.5
+2 2.5
+3 3.5
+$EndNodeData
+$NodeData
+1
+"T"
+1
+1.0
+3
+1
+1
+3
+1 -1.5
+2 -2.5
+3 -3.5
+$EndNodeData
+$ElementData
+1
+"A"
+1
+0.0
+3
+0
+9
+2
+1 9 9 9 9 9 9 9 9 9
+2 1 2 0 3 4 0 0 0 0
+$EndElementData
+)");
+  const Mesh2 m = std::get<Mesh2>(read_mesh(write_text("f22.msh", text)));
+  ASSERT_EQ(m.vert_fields.size(), 1u);
+  EXPECT_EQ(m.vert_fields[0].name, "T");
+  EXPECT_EQ(m.vert_fields[0].values, (std::vector<double>{-1.5, -2.5, -3.5}));
+  ASSERT_EQ(m.cell_fields.size(), 1u);
+  EXPECT_EQ(m.cell_fields[0].kind, FieldKind::other);
+  EXPECT_EQ(m.cell_fields[0].components, 9);
+  EXPECT_EQ(m.cell_fields[0].values[3], 3);
+}
+
+TEST_F(GmshTest, FieldErrorsNameTheSection) {
+  Mesh2 m = test::square_mesh(1);
+  m.vert_fields = {{"T", FieldKind::scalar, 1, {1, 2, 3, 4}}};
+  write_mesh(path("t.msh"), m);
+  const std::string good = read_text("t.msh");
+  std::string e = error_of(replaced(good, "4 4\n$EndNodeData", "4 inf\n$EndNodeData"));
+  EXPECT_NE(e.find("value of node 4 in $NodeData is not finite"), std::string::npos) << e;
+  e = error_of(replaced(replaced(good, "\n4 4\n", "\n"), "0\n1\n4\n", "0\n1\n3\n"));
+  EXPECT_NE(e.find("$NodeData 'T' has no value for vertex 3 (of 4)"), std::string::npos) << e;
+  e = error_of(replaced(good, "0\n1\n4\n", "0\n0\n4\n"));
+  EXPECT_NE(e.find("bad number of components 0"), std::string::npos) << e;
+  e = error_of(replaced(good, "0\n1\n4\n", "0\n1\n400000\n"));
+  EXPECT_NE(e.find("more than the rest of the file holds"), std::string::npos) << e;
+  e = error_of(replaced(good, "\n4 4\n", "\n9 4\n"));
+  EXPECT_NE(e.find("node 9 is not in $Nodes"), std::string::npos) << e;
 }
 
 TEST_F(GmshTest, RoundTripWithoutMarkersKeepsThemEmpty) {

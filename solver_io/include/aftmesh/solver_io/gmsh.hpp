@@ -21,6 +21,12 @@
 //    the cells, such as an interface between two regions, is an InputError;
 //  - $PhysicalNames is read past (markers have no names yet); partitioned files, MSH 4.0 and
 //    MSH 2.2 binary are InputErrors;
+//  - $NodeData and $ElementData become vert_fields and cell_fields named by their first string
+//    tag: 1 component is a scalar, 3 a vector (in 2D: when every z is 0, else kind other),
+//    9 a symmetric tensor when the 3 x 3 values are symmetric (in 2D: with a zero z row and
+//    column; else kind other), any other number kind other. Every vertex (cell) needs a value;
+//    values on facets, points and unused nodes are read past; of several sections with one name
+//    (time steps) the last one is kept; values must be finite;
 //  - every problem is an InputError naming the file and "line N" (ASCII) or "byte N in
 //    $Section" (binary).
 //
@@ -32,8 +38,15 @@
 // output; Gmsh's MSH 2 output makes them positive.
 // No $PhysicalNames (no names to write). All nodes form one block on the first cell entity,
 // tagged 1..n in vertex order; facets are tagged 1..F and cells F+1..F+C in mesh order.
-// Fields are not written (use .vtu). ASCII doubles are written in the shortest form that reads
-// back to the same double (std::to_chars), so a round trip is bit-exact either way.
+// Fields: each vertex field as a $NodeData and each cell field as an $ElementData (time 0,
+// step 0) named by its string tag ('"' written as "'"), tags as the nodes and elements above;
+// an $ElementData lists every element in file order, each facet with the value of its cell
+// (meshio reads element data as one value per element of its blocks, in file order):
+// scalars with 1 component, vectors padded to 3, symmetric tensors as the full 3 x 3 tensor
+// (9 components, row by row, zero z row and column in 2D), as Gmsh requires; fields of kind
+// other are not written (gmsh_holds). Binary data sections tag entries with int32, which is what
+// Gmsh and meshio read (the 4.1 manual says size_t). ASCII doubles are written in the shortest form
+// that reads back to the same double (std::to_chars), so a round trip is bit-exact either way.
 #include <aftmesh/solver_io/medit.hpp>  // AnyMesh
 
 #include <string>
@@ -49,6 +62,10 @@ AnyMesh read_gmsh(const std::string& path);
 template <int Dim>
 void write_gmsh(const std::string& path, const SimplexMesh<Dim>& mesh,
                 GmshFormat format = GmshFormat::ascii);
+
+// Whether a .msh can hold the field: a scalar, a vector of Dim components or a symmetric tensor
+// of symmetric_components(Dim) (write_gmsh skips the others).
+bool gmsh_holds(const Field& field, int dim);
 
 extern template void write_gmsh<2>(const std::string&, const SimplexMesh<2>&, GmshFormat);
 extern template void write_gmsh<3>(const std::string&, const SimplexMesh<3>&, GmshFormat);

@@ -1,6 +1,8 @@
 #pragma once
 // Reading and writing meshes by file name: the format follows the extension.
-//   .mesh  Medit (read and write; medit.hpp)
+//   .mesh  Medit (read and write; medit.hpp), with the fields in a .sol beside it: writing
+//          foo.mesh with fields also writes foo.sol, reading foo.mesh reads foo.sol if it is
+//          there (medit_sol.hpp)
 //   .msh   Gmsh: reads MSH 4.1 ASCII and binary and MSH 2.2 ASCII, writes MSH 4.1 ASCII
 //          (gmsh.hpp; write_gmsh writes binary on request)
 //   .vtu   VTK XML UnstructuredGrid: write only, cells and fields for ParaView (vtu.hpp)
@@ -20,5 +22,22 @@ void write_mesh(const std::string& path, const SimplexMesh<Dim>& mesh);
 
 extern template void write_mesh<2>(const std::string&, const SimplexMesh<2>&);
 extern template void write_mesh<3>(const std::string&, const SimplexMesh<3>&);
+
+// What a format holds, by extension: `aftmesh convert` warns about what the output drops.
+// Adding a format is one line in the table of mesh_file.cpp.
+struct FormatAbilities {
+  const char* extension;  // ".mesh"
+  const char* name;       // "Medit .mesh"
+  bool read = false, write = false;
+  bool cell_markers = false, facet_markers = false;
+  bool vert_fields = false, cell_fields = false;
+  bool field_names = false;  // false: fields are written without their names
+  // Which fields it holds (by kind and components); nullptr: all of them.
+  bool (*holds)(const Field& field, int dim) = nullptr;
+  const char* note = nullptr;  // said when fields are written (e.g. "fields go to foo.sol")
+};
+
+// The abilities of the format of `path` (its extension); throws InputError for an unknown one.
+const FormatAbilities& abilities(const std::string& path);
 
 }  // namespace aftmesh
