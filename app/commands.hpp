@@ -13,5 +13,6 @@ using Run = std::function<int()>;
 void add_mesh_command(CLI::App& app, Run& run);
 void add_quality_command(CLI::App& app, Run& run);
 void add_plot_command(CLI::App& app, Run& run);
+void add_convert_command(CLI::App& app, Run& run);  // convert.cpp
 
 }  // namespace aftmesh::cli

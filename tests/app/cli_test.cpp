@@ -13,42 +13,16 @@
 #include <utility>
 #include <vector>
 
+#include "cli_run.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-// A folder of this test's own: ctest runs tests in parallel processes.
-fs::path test_dir() {
-  const fs::path dir =
-      fs::temp_directory_path() /
-      ("aftmesh_cli_" +
-       std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-  fs::create_directories(dir);
-  return dir;
-}
-
-// Runs the tool with these arguments (already shell-quoted where needed).
-Result run(const std::string& args) {
-  const fs::path dir = test_dir();
-  const std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
-  const std::string command =
-      std::string(AFTMESH_EXECUTABLE) + " " + args + " >" + out + " 2>" + err + " </dev/null";
-  const int status = std::system(command.c_str());
-  auto slurp = [](const std::string& path) {
-    std::ifstream in(path);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  };
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
-
-std::string temp(const std::string& name) { return (test_dir() / name).string(); }
-
-bool one_line(const std::string& s) { return !s.empty() && s.find('\n') == s.size() - 1; }
+using aftmesh::test::one_line;
+using aftmesh::test::Result;
+using aftmesh::test::run;
+using aftmesh::test::temp;
 
 TEST(Cli, HelpAndVersionExitZero) {
   Result r = run("--help");
