@@ -15,6 +15,7 @@ option(AFTMESH_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 option(AFTMESH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AFTMESH_BUILD_TESTS "Build the test suite" ON)
 option(AFTMESH_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(AFTMESH_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; preset fuzz, .ci/fuzz)" OFF)
 
 include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
@@ -51,6 +52,9 @@ if(AFTMESH_BUILD_TESTS)
 endif()
 if(AFTMESH_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(AFTMESH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Package config, so that a downstream project can find_package(aftmesh) and link

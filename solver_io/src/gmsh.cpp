@@ -672,7 +672,8 @@ void MshReader::data(bool nodes) {
   if (ints[1] < 1 || ints[1] > 1024)
     fail("bad number of components " + std::to_string(ints[1]) + " in $" + section);
   block.components = int(ints[1]);
-  const std::size_t record = binary_ ? 4 + 8 * std::size_t(block.components) : 2;
+  // Bytes per entry at least: "t v v\n" in ASCII.
+  const std::size_t record = (binary_ ? 8 : 2) * std::size_t(block.components) + (binary_ ? 4 : 2);
   if (ints[2] < 0 || std::uint64_t(ints[2]) > left() / record)
     fail("bad number of entries " + std::to_string(ints[2]) + " in $" + section +
          ": more than the rest of the file holds");
