@@ -18,6 +18,9 @@ aftmesh_add_test(metric_tests metric metric/mesh_parameters_test.cpp
   metric/mesh_control_test.cpp)
 aftmesh_add_test(remesh_tests remesh remesh/quality_test.cpp remesh/aft2d_test.cpp)
 target_compile_definitions(remesh_tests PRIVATE AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
+target_sources(remesh_tests PRIVATE remesh/fuzz_regressions_test.cpp)
+target_compile_definitions(remesh_tests PRIVATE
+  AFTMESH_REMESH_DATA="${CMAKE_CURRENT_SOURCE_DIR}/remesh/data")
 aftmesh_add_test(solver_io_tests solver_io solver_io/medit_test.cpp solver_io/gmsh_test.cpp solver_io/vtu_test.cpp)
 target_sources(solver_io_tests PRIVATE solver_io/medit_sol_test.cpp solver_io/fuzz_regressions_test.cpp)
 # The .vtu tests parse the XML with pugixml.

@@ -4,6 +4,7 @@
 #include <aftmesh/metric/mesh_control.hpp>
 #include <aftmesh/remesh/domain2d.hpp>
 
+#include <climits>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -69,6 +70,8 @@ Domain2 domain_from_json(const json& spec, const std::string& file) {
       const std::string place = lplace + " curve " + std::to_string(c);
       const json& cj = curves[c];
       if (!cj.is_object()) fail(place, "a curve must be an object");
+      if (cj.contains("type") && !cj.at("type").is_string())
+        fail(place, "type must be \"polyline\" or \"spline\", found " + cj.at("type").dump());
       const std::string type = cj.value("type", "polyline");
       if (type != "polyline" && type != "spline")
         fail(place, "type must be \"polyline\" or \"spline\", found \"" + type + "\"");
@@ -85,7 +88,11 @@ Domain2 domain_from_json(const json& spec, const std::string& file) {
         pts.push_back(x);
       }
       const json& marker = cj.contains("marker") ? cj.at("marker") : json(0);
-      if (!marker.is_number_integer()) fail(place, "marker must be an integer");
+      if (!marker.is_number_integer() ||
+          (marker.is_number_unsigned()
+               ? marker.get<unsigned long long>() > INT_MAX
+               : marker.get<long long>() < INT_MIN || marker.get<long long>() > INT_MAX))
+        fail(place, "marker must be an integer in the int range, found " + marker.dump());
       loop.emplace_back(type == "spline" ? Curve2::Kind::spline : Curve2::Kind::polyline,
                         std::move(pts), marker.get<int>());
     }
