@@ -3,7 +3,8 @@
 //   .mesh  Medit (read and write; medit.hpp), with the fields in a .sol beside it: writing
 //          foo.mesh with fields also writes foo.sol, reading foo.mesh reads foo.sol if it is
 //          there (medit_sol.hpp)
-//   .msh   Gmsh: reads MSH 4.1 ASCII and binary and MSH 2.2 ASCII, writes MSH 4.1 ASCII
+//   .msh   Gmsh: reads MSH 4.1 ASCII and binary and MSH 2.2 ASCII, writes MSH 4.1 ASCII;
+//          fields as $NodeData and $ElementData
 //          (gmsh.hpp; write_gmsh writes binary on request)
 //   .vtu   VTK XML UnstructuredGrid: write only, cells and fields for ParaView (vtu.hpp)
 // Coming with #5: .h5 + .xdmf, .cgns.
