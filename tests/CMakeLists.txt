@@ -18,6 +18,9 @@ aftmesh_add_test(metric_tests metric metric/mesh_parameters_test.cpp
   metric/mesh_control_test.cpp)
 aftmesh_add_test(remesh_tests remesh remesh/quality_test.cpp remesh/aft2d_test.cpp)
 target_compile_definitions(remesh_tests PRIVATE AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
+target_sources(remesh_tests PRIVATE remesh/fuzz_regressions_test.cpp)
+target_compile_definitions(remesh_tests PRIVATE
+  AFTMESH_REMESH_DATA="${CMAKE_CURRENT_SOURCE_DIR}/remesh/data")
 aftmesh_add_test(solver_io_tests solver_io solver_io/medit_test.cpp solver_io/gmsh_test.cpp solver_io/vtu_test.cpp
   solver_io/hdf5_file_test.cpp solver_io/hdf5_mesh_test.cpp
   solver_io/xdmf_test.cpp)
@@ -25,6 +28,7 @@ aftmesh_add_test(solver_io_tests solver_io solver_io/medit_test.cpp solver_io/gm
 # raw HDF5 API.
 target_link_libraries(solver_io_tests PRIVATE HDF5::HDF5)
 target_include_directories(solver_io_tests PRIVATE ${PROJECT_SOURCE_DIR}/solver_io/src)
+target_sources(solver_io_tests PRIVATE solver_io/medit_sol_test.cpp solver_io/fuzz_regressions_test.cpp)
 # The .vtu tests parse the XML with pugixml.
 find_package(pugixml QUIET)
 aftmesh_require(pugixml_FOUND libpugixml-dev "pugixml")
@@ -156,6 +160,7 @@ set_tests_properties(solver_io.cgnscheck PROPERTIES LABELS solver_io TIMEOUT 120
   SKIP_RETURN_CODE 77)
 
 add_executable(cli_tests app/cli_test.cpp app/cases_test.cpp)
+target_sources(cli_tests PRIVATE app/convert_test.cpp)
 target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE AFTMESH_EXECUTABLE="$<TARGET_FILE:aftmesh>"
   AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")

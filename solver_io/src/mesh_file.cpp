@@ -2,6 +2,7 @@
 #include <aftmesh/solver_io/cgns.hpp>
 #include <aftmesh/solver_io/gmsh.hpp>
 #include <aftmesh/solver_io/hdf5_mesh.hpp>
+#include <aftmesh/solver_io/medit_sol.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
 #include <aftmesh/solver_io/vtu.hpp>
 #include <aftmesh/solver_io/xdmf.hpp>
@@ -53,7 +54,7 @@ std::string native_hdf5_of(const std::string& xdmf) {
 
 AnyMesh read_mesh(const std::string& path) {
   const std::string ext = extension(path);
-  if (ext == ".mesh") return read_medit(path);
+  if (ext == ".mesh") return read_medit_with_sol(path);
   if (ext == ".msh") return read_gmsh(path);
   if (ext == ".h5") return read_hdf5_mesh(path);
   if (ext == ".xdmf") {
@@ -68,7 +69,7 @@ AnyMesh read_mesh(const std::string& path) {
 template <int Dim>
 void write_mesh(const std::string& path, const SimplexMesh<Dim>& mesh) {
   const std::string ext = extension(path);
-  if (ext == ".mesh") return write_medit(path, mesh);
+  if (ext == ".mesh") return write_medit_with_sol(path, mesh);
   if (ext == ".msh") return write_gmsh(path, mesh);
   if (ext == ".vtu") return write_vtu(path, mesh);
   if (ext == ".h5") return write_hdf5_mesh(path, mesh);
@@ -76,6 +77,27 @@ void write_mesh(const std::string& path, const SimplexMesh<Dim>& mesh) {
     return write_hdf5_mesh(std::filesystem::path(path).replace_extension(".h5").string(), mesh);
   if (ext == ".cgns") return write_cgns(path, mesh);
   unsupported(path, "write", ".mesh, .msh, .vtu, .h5, .xdmf, .cgns");
+}
+
+// One line per format: extension, name, read, write, cell markers, facet markers, vertex
+// fields, cell fields, field names, which fields, note.
+const FormatAbilities formats[] = {
+    {".mesh", "Medit .mesh", true, true, true, true, true, true, true, medit_sol_holds,
+     "fields go to the .sol beside it, names in comments that only aftmesh reads"},
+    {".msh", "Gmsh .msh", true, true, true, true, true, true, true, gmsh_holds, nullptr},
+    {".vtu", "VTK .vtu", false, true, true, false, true, true, true, nullptr, nullptr},
+    {".h5", "aftmesh HDF5 .h5", true, true, true, true, true, true, true, nullptr,
+     "written with .xdmf and _facets.xdmf beside it"},
+    {".xdmf", "XDMF .xdmf", true, true, true, true, true, true, true, nullptr,
+     "the data go to the .h5 of the same name, the facets to _facets.xdmf"},
+    {".cgns", "CGNS .cgns", true, true, true, true, true, true, true, nullptr, nullptr},
+};
+
+const FormatAbilities& abilities(const std::string& path) {
+  const std::string ext = extension(path);
+  for (const FormatAbilities& f : formats)
+    if (ext == f.extension) return f;
+  unsupported(path, "read or write", ".mesh, .msh, .vtu, .h5, .xdmf, .cgns");
 }
 
 template void write_mesh<2>(const std::string&, const SimplexMesh<2>&);
