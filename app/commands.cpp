@@ -122,7 +122,8 @@ void add_mesh_command(CLI::App& app, Run& run) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("mesh", "Mesh a 2D domain with the advancing front (17.3.11)");
   cmd->add_option("DOMAIN", o->domain, "Domain file (.json, docs/domain.md)")->required();
-  cmd->add_option("-o,--output", o->output, "Mesh to write (.mesh, .msh, .vtu, .h5, .xdmf, .cgns)")->required();
+  cmd->add_option("-o,--output", o->output, "Mesh to write (.mesh, .msh, .vtu, .h5, .xdmf, .cgns)")
+      ->required();
   cmd->add_option("--size", o->size, "Override the spacing with a uniform isotropic size H")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--timings", o->timings,
