@@ -27,7 +27,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 #include <sstream>
 #include <tuple>
 #include <type_traits>
@@ -50,6 +49,48 @@ double ideal_distance(double length) {
 
 // Index: the search structure for front nodes and sides, BucketGrid<2> or BoxTree<2> (the ADT);
 // see the note on the search structures below.
+// A 4-ary min-heap: half the depth of std::priority_queue's binary heap, and a node's children
+// share a cache line, so a pop reads about half as many lines. The order is the same (the
+// entries' order is total), so the meshes are too.
+template <class T>
+class QuaternaryHeap {
+ public:
+  bool empty() const { return v_.empty(); }
+  const T& top() const { return v_.front(); }
+  void push(const T& x) {
+    std::size_t i = v_.size();
+    v_.push_back(x);
+    while (i > 0) {
+      const std::size_t parent = (i - 1) / 4;
+      if (!(x < v_[parent])) break;
+      v_[i] = v_[parent];
+      i = parent;
+    }
+    v_[i] = x;
+  }
+  void pop() {
+    const T last = v_.back();
+    v_.pop_back();
+    if (v_.empty()) return;
+    const std::size_t n = v_.size();
+    std::size_t i = 0;
+    for (;;) {
+      const std::size_t first = 4 * i + 1;
+      if (first >= n) break;
+      std::size_t best = first;
+      for (std::size_t c = first + 1; c < std::min(first + 4, n); ++c)
+        if (v_[c] < v_[best]) best = c;
+      if (!(v_[best] < last)) break;
+      v_[i] = v_[best];
+      i = best;
+    }
+    v_[i] = last;
+  }
+
+ private:
+  std::vector<T> v_;
+};
+
 template <class Index>
 class Generator {
  public:
@@ -59,8 +100,8 @@ class Generator {
             std::size_t expected_triangles)
       : field_(field),
         options_(options),
-        nodes_(make_index(front)),
-        side_index_(make_index(front)) {
+        nodes_(make_index<NodeIndex>(front)),
+        side_index_(make_index<Index>(front)) {
     const std::size_t vertices = expected_triangles / 2 + front.points.size();
     mesh_.coords.reserve(2 * vertices);
     mesh_.cell2vert.reserve(3 * expected_triangles);
@@ -132,8 +173,8 @@ class Generator {
     Id side;
     std::uint32_t stamp;
     // Equal keys in the order the sides were queued: the front advances layer by layer.
-    bool operator>(const Entry& o) const {
-      return key > o.key || (key == o.key && stamp > o.stamp);
+    bool operator<(const Entry& o) const {
+      return key < o.key || (key == o.key && stamp < o.stamp);
     }
   };
 
@@ -141,18 +182,19 @@ class Generator {
   // (larger sides cost more buckets per side, smaller ones more sides per bucket; on
   // square-hole, 3.8·10^5 triangles, the front took 2.1 s with the median side, 0.86 s with
   // the 75th percentile, 0.90 s with the largest).
-  static Index make_index(const Front2& f) {
+  template <class I>
+  static I make_index(const Front2& f) {
     const auto [lo, hi] = bounds(f);
-    if constexpr (std::is_same_v<Index, BoxTree<2>>) {
-      return Index(lo, hi);
+    if constexpr (std::is_same_v<I, BoxTree<2>>) {
+      return I(lo, hi);
     } else {
       std::vector<double> lengths;
       lengths.reserve(f.sides.size());
       for (const auto& [a, b] : f.sides) lengths.push_back((f.points[b] - f.points[a]).norm());
       const auto at = lengths.begin() + long(3 * (lengths.size() - 1) / 4);
-      if (lengths.empty()) return Index(lo, hi, 1.0);
+      if (lengths.empty()) return I(lo, hi, 1.0);
       std::nth_element(lengths.begin(), at, lengths.end());
-      return Index(lo, hi, *at);
+      return I(lo, hi, *at);
     }
   }
 
@@ -439,7 +481,10 @@ class Generator {
   // instead of the chapter's ADT (17.4.4) unless the field is strongly graded (see
   // advance_front_2d): bench/README.md measures the ADT 5-11x slower on the front's churn in
   // 2D. Either structure finds every box that meets the query; only the speed differs.
-  Index nodes_;  // point boxes
+  // The nodes in a grid of points where the sides have a grid (entries of 24 bytes, not 40).
+  using NodeIndex =
+      std::conditional_t<std::is_same_v<Index, BucketGrid<2>>, BucketGrid<2, true>, Index>;
+  NodeIndex nodes_;  // point boxes
   Index side_index_;
   struct Candidate {
     double order;  // circle centre along the height: the smallest first
@@ -451,7 +496,7 @@ class Generator {
   std::vector<Id> free_sides_;
   std::uint32_t queued_ = 0;                                  // heap entries made so far
   std::vector<Id> slot_of_node_, node_of_slot_, free_slots_;  // front nodes in the grid
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap_;
+  QuaternaryHeap<Entry> heap_;
   Aft2Stats stats_;
   Id hint_ = no_id;
 };

@@ -8,13 +8,13 @@
 namespace aftmesh {
 namespace {
 
-template <int Dim>
+template <int Dim, bool Points = false>
 void grid_against_brute_force(double cell, unsigned seed) {
   using Vec = std::array<double, Dim>;
   Vec lo, hi;
   lo.fill(0.0);
   hi.fill(1.0);
-  BucketGrid<Dim> grid(lo, hi, cell);
+  BucketGrid<Dim, Points> grid(lo, hi, cell);
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> coord(-0.1, 1.1), size(0.0, 0.02);
   const Id n = 30000;
@@ -23,7 +23,7 @@ void grid_against_brute_force(double cell, unsigned seed) {
   for (Id id = 0; id < n; ++id) {
     for (int k = 0; k < Dim; ++k) {
       mins[id][k] = coord(rng);
-      maxs[id][k] = mins[id][k] + (id % 100 == 0 ? 0.4 : size(rng));
+      maxs[id][k] = Points ? mins[id][k] : mins[id][k] + (id % 100 == 0 ? 0.4 : size(rng));
     }
     grid.insert(id, mins[id], maxs[id]);
     live.push_back(id);
@@ -59,6 +59,9 @@ void grid_against_brute_force(double cell, unsigned seed) {
 
 TEST(BucketGrid, Boxes2dMatchBruteForce) { grid_against_brute_force<2>(0.01, 11); }
 TEST(BucketGrid, Boxes3dMatchBruteForce) { grid_against_brute_force<3>(0.05, 12); }
+// The grid of points (entries without an upper corner), as the 2D front's nodes use it.
+TEST(BucketGrid, Points2dMatchBruteForce) { grid_against_brute_force<2, true>(0.01, 14); }
+TEST(BucketGrid, Points3dMatchBruteForce) { grid_against_brute_force<3, true>(0.05, 15); }
 TEST(BucketGrid, CoarseCellsStillExact) { grid_against_brute_force<2>(0.5, 13); }
 
 TEST(BucketGrid, CapsTheNumberOfCells) {

@@ -11,11 +11,14 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 namespace aftmesh {
 
-template <int Dim>
+// Points = true: every stored box is a point (min == max), and the entries keep one corner
+// (24 bytes instead of 40 in 2D, so scans read less).
+template <int Dim, bool Points = false>
 class BucketGrid {
  public:
   using Vec = std::array<double, Dim>;
@@ -65,7 +68,10 @@ class BucketGrid {
         entries_.emplace_back();
         links_.emplace_back();
       }
-      entries_[e] = {object, head_[c], min, max};
+      entries_[e].object = object;
+      entries_[e].next = head_[c];
+      entries_[e].min = min;
+      if constexpr (!Points) entries_[e].max = max;
       links_[e] = {no_id, o.entries, static_cast<Id>(c)};
       if (head_[c] != no_id) links_[head_[c]].prev = e;
       head_[c] = e;
@@ -112,7 +118,7 @@ class BucketGrid {
         const Entry& en = entries_[e];
         bool overlaps = true;
         for (int k = 0; k < Dim; ++k)
-          overlaps = overlaps && en.min[k] <= tmax[k] && en.max[k] >= tmin[k];
+          overlaps = overlaps && en.min[k] <= tmax[k] && en.upper()[k] >= tmin[k];
         if (!overlaps) continue;
         // Reported from one cell: the one holding the lower corner of the overlap of the box
         // and the query.
@@ -178,9 +184,18 @@ class BucketGrid {
   // bucket made a malloc on most first inserts and kept its capacity). Each entry holds a copy
   // of its box, so a query tests it without reading the object's record: on square-hole at
   // 3e5 triangles this took a third of the front's L1 misses (cachegrind: 31 -> 20 million).
+  struct Corner {};  // the upper corner of a point: its lower one
   struct Entry {
     Id object = no_id, next = no_id;
-    Vec min{}, max{};
+    Vec min{};
+    [[no_unique_address]] std::conditional_t<Points, Corner, Vec> max{};
+    const Vec& upper() const {
+      if constexpr (Points) {
+        return min;
+      } else {
+        return max;
+      }
+    }
   };
   // Beside each entry, what only erase() needs (kept apart so that queries read less): the
   // previous entry in its bucket, the object's next entry, and the bucket.
