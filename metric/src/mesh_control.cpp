@@ -201,6 +201,10 @@ json read_json_file(const std::string& path) {
   } catch (const json::parse_error& e) {
     // nlohmann's message carries the line and column.
     throw InputError(path, "", std::string("not valid JSON: ") + e.what());
+  } catch (const json::exception& e) {
+    // A number beyond the double range (out_of_range 406, found by domain_fuzz), and any other
+    // error of the parser.
+    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
   }
 }
 
