@@ -29,7 +29,8 @@ aftmesh_set_warnings(openmesh_bench)
 # Native HDF5 mesh I/O (solver_io/hdf5_mesh.hpp) against .msh, .vtu, .mesh and the disk (#5).
 # Uses solver_io's internal h5::File (solver_io/src) for the storage variants.
 add_executable(hdf5_bench hdf5_bench.cpp)
-target_link_libraries(hdf5_bench PRIVATE aftmesh::solver_io aftmesh::metric HDF5::HDF5 CLI11::CLI11)
+target_link_libraries(hdf5_bench PRIVATE aftmesh::solver_io aftmesh::remesh HDF5::HDF5 CLI11::CLI11)
+target_compile_definitions(hdf5_bench PRIVATE AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
 target_include_directories(hdf5_bench PRIVATE ${PROJECT_SOURCE_DIR}/solver_io/src
   ${PROJECT_SOURCE_DIR}/tests/support)
 aftmesh_set_warnings(hdf5_bench)

@@ -15,6 +15,10 @@
 #include <malloc.h>
 #include <unistd.h>
 #include <aftmesh/core/error.hpp>
+#include <aftmesh/metric/size_field.hpp>
+#include <aftmesh/remesh/aft2d.hpp>
+#include <aftmesh/remesh/domain2d.hpp>
+#include <aftmesh/remesh/improve2d.hpp>
 #include <aftmesh/solver_io/gmsh.hpp>
 #include <aftmesh/solver_io/hdf5_mesh.hpp>
 #include <aftmesh/solver_io/medit.hpp>
@@ -55,10 +59,25 @@ double median_seconds(int repeat, const std::function<void()>& f) {
 
 double megabytes(std::uintmax_t bytes) { return double(bytes) / 1e6; }
 
-Mesh2 bench_mesh(int n) {
-  Mesh2 m = test::square_mesh(n);
-  test::jiggle(m, 0.2 / n, 5);
-  for (Id i = 0; i < m.num_facets(); ++i) m.facet_marker[i] = 1 + int(i % 4);
+// The mesh of the benchmark: `square` meshed by the advancing front at the size giving about
+// 2 n^2 triangles (vertices numbered as the front made them, as in every mesh aftmesh writes),
+// or the structured (n+1)^2-vertex mesh, whose regular numbering deflate shrinks far more than
+// a generated mesh's (`--mesh structured`: 99:1 on the cells against about 3:1).
+Mesh2 bench_mesh(int n, bool structured) {
+  Mesh2 m;
+  if (structured) {
+    m = test::square_mesh(n);
+    test::jiggle(m, 0.2 / n, 5);
+    for (Id i = 0; i < m.num_facets(); ++i) m.facet_marker[i] = 1 + int(i % 4);
+  } else {
+    // An equilateral triangle of side H has area sqrt(3)/4 H^2: 2 n^2 of them fill the square.
+    const double h = std::sqrt(2.0 / std::sqrt(3.0)) / n;
+    const Domain2 domain = read_domain_2d(std::string(AFTMESH_CASES) + "/square/domain.json");
+    const ConstantSizeField<2> field(MeshParameters<2>::isotropic(h));
+    Aft2Result r = advance_front_2d(discretize_boundary(domain, field).front, field);
+    improve_mesh_2d(r.mesh, field, std::move(r.neighbours));
+    m = std::move(r.mesh);
+  }
   Field u{"u", FieldKind::scalar, 1, {}};
   Field velocity{"velocity", FieldKind::vector, 2, {}};
   Field metric{"metric", FieldKind::symmetric_tensor, 3, {}};
@@ -166,7 +185,10 @@ int main(int argc, char** argv) {
   int n = 999, repeat = 3;
   std::string dir = fs::temp_directory_path().string();
   bool skip_text = false;
-  app.add_option("--n", n, "Squares per side: (n+1)^2 vertices, 2 n^2 triangles (999: 10^6)");
+  std::string mesh_kind = "aft";
+  app.add_option("--n", n, "About (n+1)^2 vertices, 2 n^2 triangles (999: 10^6)");
+  app.add_option("--mesh", mesh_kind, "aft: the square meshed by the front; structured: a grid")
+      ->check(CLI::IsMember({"aft", "structured"}));
   app.add_option("--repeat", repeat, "Runs per figure (the median is reported)");
   app.add_option("--dir", dir, "Folder for the files");
   app.add_flag("--skip-text", skip_text, "Skip the ASCII formats (.msh ASCII, .mesh)");
@@ -178,11 +200,12 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, -1);
   try {
-    const Mesh2 m = bench_mesh(n);
+    const Mesh2 m = bench_mesh(n, mesh_kind == "structured");
     std::printf(
-        "mesh: %u vertices, %u triangles, %u boundary edges, 3 vertex fields "
-        "(scalar, vector, metric); median of %d runs\n\n",
-        m.num_verts(), m.num_cells(), m.num_facets(), repeat);
+        "mesh: %s, %u vertices, %u triangles, %u boundary edges, 3 vertex fields "
+        "(scalar, vector, metric); median of %d runs; %u filter threads\n\n",
+        mesh_kind == "aft" ? "square by the front" : "structured grid", m.num_verts(),
+        m.num_cells(), m.num_facets(), repeat, h5::filter_threads());
     const std::string base =
         (fs::path(dir) / ("aftmesh_hdf5_bench_" + std::to_string(getpid()))).string();
     std::vector<Row> rows;
@@ -258,6 +281,14 @@ int main(int argc, char** argv) {
       variants.push_back(hdf5_variant(
           std::to_string(chunk >> 20) + " MiB chunks, shuffle + deflate 1 on integers only",
           base + ".v.h5", m, o, repeat, true));
+      if (h5::filter_threads() > 1) {
+        h5::set_filter_threads(1);
+        variants.push_back(hdf5_variant(std::to_string(chunk >> 20) +
+                                            " MiB chunks, shuffle + deflate 1 on integers only, "
+                                            "1 thread",
+                                        base + ".v.h5", m, o, repeat, true));
+        h5::set_filter_threads(0);
+      }
       o.shuffle = false;
       variants.push_back(hdf5_variant(std::to_string(chunk >> 20) + " MiB chunks, deflate 1",
                                       base + ".v.h5", m, o, repeat));

@@ -3,9 +3,14 @@
 #include <aftmesh/core/error.hpp>
 
 #include <sys/stat.h>
+#include <zlib.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <thread>
 #include <type_traits>
 
 namespace aftmesh::h5 {
@@ -62,6 +67,218 @@ Handle link_creation_list() {
   return lcpl;
 }
 
+// Runs f(i) for every i in [0, n) on up to `threads` threads, the caller's among them. f must
+// not throw (it records failures instead).
+template <class F>
+void parallel_for(std::size_t n, unsigned threads, const F& f) {
+  const std::size_t t = std::min<std::size_t>(threads, n);
+  if (t <= 1) {
+    for (std::size_t i = 0; i < n; ++i) f(i);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < n;) f(i);
+  };
+  std::vector<std::jthread> pool;
+  for (std::size_t k = 1; k < t; ++k) pool.emplace_back(work);
+  work();
+}
+
+// HDF5's shuffle filter (H5Zshuffle.c): byte j of element i goes to j * n + i, so that the
+// bytes of equal significance lie together (the high bytes of indices, all zero, compress to
+// nothing). `unshuffle` undoes it.
+void shuffle(const unsigned char* in, unsigned char* out, std::size_t n, std::size_t size) {
+  for (std::size_t j = 0; j < size; ++j)
+    for (std::size_t i = 0; i < n; ++i) out[j * n + i] = in[i * size + j];
+}
+void unshuffle(const unsigned char* in, unsigned char* out, std::size_t n, std::size_t size) {
+  for (std::size_t j = 0; j < size; ++j)
+    for (std::size_t i = 0; i < n; ++i) out[i * size + j] = in[j * n + i];
+}
+
+// A chunked dataset whose filters are shuffle (optional) then deflate, in that order, and
+// nothing else: what File::write makes, and what h5py's compression="gzip", shuffle=True makes.
+// Such chunks can be inflated here, on several threads; any other pipeline goes through HDF5.
+bool shuffle_deflate_pipeline(hid_t dcpl, bool& shuffled) {
+  const int n = H5Pget_nfilters(dcpl);
+  if (n < 1 || n > 2) return false;
+  unsigned flags = 0;
+  std::size_t nvalues = 0;
+  char name[64];
+  unsigned config = 0;
+  const auto filter = [&](int k) {
+    nvalues = 0;
+    return H5Pget_filter2(dcpl, unsigned(k), &flags, &nvalues, nullptr, sizeof name, name, &config);
+  };
+  shuffled = n == 2;
+  if (shuffled && filter(0) != H5Z_FILTER_SHUFFLE) return false;
+  return filter(n - 1) == H5Z_FILTER_DEFLATE;
+}
+
+}  // namespace
+
+namespace {
+std::atomic<unsigned> default_filter_threads{0};
+}
+
+unsigned filter_threads(unsigned requested) {
+  if (requested > 0) return requested;
+  if (const unsigned t = default_filter_threads.load()) return t;
+  return std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
+}
+
+void set_filter_threads(unsigned threads) { default_filter_threads = threads; }
+
+namespace {
+
+// Writes every chunk of a chunked shuffle + deflate dataset: the chunks are filtered here, on
+// several threads (HDF5 1.10 filters on the calling thread only, and deflate is most of a
+// compressed write's time: bench/hdf5_bench), then stored in order with H5Dwrite_chunk. A
+// reader sees an ordinary shuffle + deflate dataset. Edge chunks are padded with zeros (the
+// fill value), as HDF5 pads them. False (HDF5's error stack set) if a write fails.
+bool write_filtered_chunks(hid_t dataset, const unsigned char* data, std::size_t elem_size,
+                           const std::vector<hsize_t>& dims, hsize_t chunk_rows,
+                           const WriteOptions& o) {
+  std::size_t row_elems = 1;
+  for (std::size_t k = 1; k < dims.size(); ++k) row_elems *= dims[k];
+  const std::size_t rows = dims[0];
+  const std::size_t chunk_elems = std::size_t(chunk_rows) * row_elems;
+  const std::size_t chunk_bytes = chunk_elems * elem_size;
+  const std::size_t chunks = (rows + chunk_rows - 1) / chunk_rows;
+  const unsigned threads = filter_threads(o.threads);
+  // Chunks in batches, filtered concurrently and then written in order: memory stays at a few
+  // chunks per thread whatever the dataset's size.
+  const std::size_t batch = std::size_t(threads) * 4;
+  struct Slot {
+    std::vector<unsigned char> padded, shuffled, packed;
+    uLongf packed_size = 0;
+    bool ok = true;
+  };
+  std::vector<Slot> slots(std::min(batch, chunks));
+  std::vector<hsize_t> offset(dims.size(), 0);
+  for (std::size_t first = 0; first < chunks; first += batch) {
+    const std::size_t count = std::min(batch, chunks - first);
+    parallel_for(count, threads, [&](std::size_t k) {
+      Slot& s = slots[k];
+      const std::size_t c = first + k;
+      const std::size_t begin_row = c * chunk_rows;
+      const std::size_t used = std::min<std::size_t>(chunk_rows, rows - begin_row) * row_elems;
+      const unsigned char* in = data + begin_row * row_elems * elem_size;
+      if (used < chunk_elems) {
+        s.padded.assign(chunk_bytes, 0);
+        std::memcpy(s.padded.data(), in, used * elem_size);
+        in = s.padded.data();
+      }
+      if (o.shuffle && elem_size > 1) {
+        s.shuffled.resize(chunk_bytes);
+        shuffle(in, s.shuffled.data(), chunk_elems, elem_size);
+        in = s.shuffled.data();
+      }
+      s.packed.resize(compressBound(uLong(chunk_bytes)));
+      s.packed_size = uLongf(s.packed.size());
+      s.ok = compress2(s.packed.data(), &s.packed_size, in, uLong(chunk_bytes), o.deflate_level) ==
+             Z_OK;
+    });
+    for (std::size_t k = 0; k < count; ++k) {
+      if (!slots[k].ok) return false;
+      offset[0] = hsize_t(first + k) * chunk_rows;
+      if (H5Dwrite_chunk(dataset, H5P_DEFAULT, 0, offset.data(), slots[k].packed_size,
+                         slots[k].packed.data()) < 0)
+        return false;
+    }
+  }
+  return true;
+}
+
+// Reads a chunked shuffle + deflate dataset of whole-row chunks whose stored type is the
+// memory type: the stored chunks are read in order with H5Dread_chunk and inflated on several
+// threads. False when the layout is another one (the caller goes through H5Dread); an
+// InputError for a damaged chunk.
+bool read_filtered_chunks(hid_t dataset, unsigned char* out, std::size_t elem_size,
+                          const std::vector<hsize_t>& dims, const std::string& file,
+                          const std::string& name) {
+  Handle dcpl(H5Dget_create_plist(dataset), H5Pclose);
+  if (H5Pget_layout(dcpl.get()) != H5D_CHUNKED || dims.empty()) return false;
+  bool shuffled = false;
+  if (!shuffle_deflate_pipeline(dcpl.get(), shuffled)) return false;
+  std::vector<hsize_t> chunk(dims.size());
+  if (H5Pget_chunk(dcpl.get(), int(chunk.size()), chunk.data()) != int(dims.size())) return false;
+  std::size_t row_elems = 1;
+  for (std::size_t k = 1; k < dims.size(); ++k) {
+    if (chunk[k] != dims[k]) return false;
+    row_elems *= dims[k];
+  }
+  const std::size_t rows = dims[0], chunk_rows = chunk[0];
+  if (chunk_rows == 0 || row_elems == 0) return false;
+  const std::size_t chunk_bytes = chunk_rows * row_elems * elem_size;
+  const std::size_t chunks = (rows + chunk_rows - 1) / chunk_rows;
+  const unsigned threads = filter_threads();
+  const std::size_t batch = std::size_t(threads) * 4;
+  struct Slot {
+    std::vector<unsigned char> packed, inflated;
+    std::uint32_t mask = 0;
+    bool ok = true;
+  };
+  std::vector<Slot> slots(std::min(batch, chunks));
+  std::vector<hsize_t> offset(dims.size(), 0);
+  for (std::size_t first = 0; first < chunks; first += batch) {
+    const std::size_t count = std::min(batch, chunks - first);
+    for (std::size_t k = 0; k < count; ++k) {
+      offset[0] = hsize_t(first + k) * chunk_rows;
+      hsize_t stored = 0;
+      if (H5Dget_chunk_storage_size(dataset, offset.data(), &stored) < 0 ||
+          stored > std::max<hsize_t>(2 * chunk_bytes, 1 << 16)) {
+        H5Eclear2(H5E_DEFAULT);
+        return false;  // unallocated or implausible: let HDF5 decide (fill values, errors)
+      }
+      slots[k].packed.resize(stored);
+      if (stored == 0 || H5Dread_chunk(dataset, H5P_DEFAULT, offset.data(), &slots[k].mask,
+                                       slots[k].packed.data()) < 0) {
+        H5Eclear2(H5E_DEFAULT);
+        return false;
+      }
+    }
+    parallel_for(count, threads, [&](std::size_t k) {
+      Slot& s = slots[k];
+      const std::size_t c = first + k;
+      const std::size_t begin_row = c * chunk_rows;
+      const std::size_t used = std::min(chunk_rows, rows - begin_row) * row_elems * elem_size;
+      // Filter mask bit i set: filter i was skipped for this chunk (deflate is optional).
+      const bool skipped_shuffle = !shuffled || (s.mask & 1u);
+      const bool skipped_deflate = s.mask & (shuffled ? 2u : 1u);
+      const unsigned char* in = s.packed.data();
+      if (!skipped_deflate) {
+        s.inflated.resize(chunk_bytes);
+        uLongf size = uLongf(chunk_bytes);
+        s.ok =
+            uncompress(s.inflated.data(), &size, s.packed.data(), uLong(s.packed.size())) == Z_OK &&
+            size == chunk_bytes;
+        in = s.inflated.data();
+      } else {
+        s.ok = s.packed.size() == chunk_bytes;
+      }
+      if (!s.ok) return;
+      unsigned char* dst = out + begin_row * row_elems * elem_size;
+      if (skipped_shuffle || elem_size == 1) {
+        std::memcpy(dst, in, used);
+      } else if (used == chunk_bytes) {
+        unshuffle(in, dst, chunk_rows * row_elems, elem_size);
+      } else {
+        std::vector<unsigned char> full(chunk_bytes);
+        unshuffle(in, full.data(), chunk_rows * row_elems, elem_size);
+        std::memcpy(dst, full.data(), used);
+      }
+    });
+    for (std::size_t k = 0; k < count; ++k)
+      if (!slots[k].ok)
+        throw InputError(file, name,
+                         "cannot read the data: chunk " + std::to_string(first + k) +
+                             " does not inflate (truncated or damaged file?)");
+  }
+  return true;
+}
+
 }  // namespace
 
 File File::open(const std::string& path) {
@@ -79,7 +296,11 @@ File File::create(const std::string& path, const std::string& shown) {
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
   // The 1.8 format features h5py, ParaView and dolfinx all read; newer ones only where needed.
   H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST);
-  Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
+  // No modification times (here on the root group, in File::write and create_group on the
+  // others): the same data gives the same bytes (#11).
+  Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+  H5Pset_obj_track_times(fcpl.get(), false);
+  Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose);
   if (!f.valid()) throw WorkError(shown + ": cannot create the HDF5 file: " + hdf5_reason());
   return File(std::move(f), shown);
 }
@@ -155,7 +376,10 @@ Array<T> File::read(const std::string& name, int rank, bool allow_lower_rank) co
   // Integers go through int64 so that narrowing to int32 is checked, not clipped.
   using Read = std::conditional_t<want_float, double, std::int64_t>;
   std::vector<Read> buf(count);
-  if (count > 0 &&
+  const bool direct = count > 0 && H5Tequal(type.get(), native_type<Read>()) > 0 &&
+                      read_filtered_chunks(d.get(), reinterpret_cast<unsigned char*>(buf.data()),
+                                           sizeof(Read), a.dims, shown_, name);
+  if (count > 0 && !direct &&
       H5Dread(d.get(), native_type<Read>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0) {
     H5Eclear2(H5E_DEFAULT);
     throw InputError(shown_, name, "cannot read the data (truncated or damaged file?)");
@@ -239,9 +463,12 @@ template <class T>
 void File::write(const std::string& name, const T* data, const std::vector<hsize_t>& dims) {
   Handle space(H5Screate_simple(int(dims.size()), dims.data(), nullptr), H5Sclose);
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  H5Pset_obj_track_times(dcpl.get(), false);
   hsize_t count = 1;
   for (hsize_t n : dims) count *= n;
   const WriteOptions& o = options_;
+  hsize_t chunk_rows = 0;
+  bool filtered = false;
   if (!dims.empty() && count * sizeof(T) > o.compress_above_bytes) {
     // Chunks of whole rows; shuffle + deflate level 1 by default (most of the gain of higher
     // levels on mesh data, at a fraction of the time; bench/README.md).
@@ -250,17 +477,24 @@ void File::write(const std::string& name, const T* data, const std::vector<hsize
     chunk[0] = std::clamp<hsize_t>(o.chunk_bytes / std::max<hsize_t>(row_bytes, 1), 1,
                                    std::max<hsize_t>(dims[0], 1));
     H5Pset_chunk(dcpl.get(), int(chunk.size()), chunk.data());
+    chunk_rows = chunk[0];
     if (o.deflate_level > 0 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
       if (o.shuffle) H5Pset_shuffle(dcpl.get());
       H5Pset_deflate(dcpl.get(), unsigned(o.deflate_level));
+      filtered = true;
     }
   }
   const Handle lcpl = link_creation_list();
   Handle d(H5Dcreate2(file_.get(), name.c_str(), native_type<T>(), space.get(), lcpl.get(),
                       dcpl.get(), H5P_DEFAULT),
            H5Dclose);
-  if (!d.valid() ||
-      (count > 0 && H5Dwrite(d.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
+  const auto write_all = [&] {
+    if (filtered)
+      return write_filtered_chunks(d.get(), reinterpret_cast<const unsigned char*>(data), sizeof(T),
+                                   dims, chunk_rows, o);
+    return H5Dwrite(d.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0;
+  };
+  if (!d.valid() || (count > 0 && !write_all()))
     throw WorkError(shown_ + ": cannot write dataset " + name + ": " + hdf5_reason());
 }
 
@@ -270,6 +504,7 @@ void File::create_group(const std::string& name) {
   // Members listed in creation order (members()), so that fields read back in written order.
   Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
   H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  H5Pset_obj_track_times(gcpl.get(), false);
   Handle g(H5Gcreate2(file_.get(), name.c_str(), lcpl.get(), gcpl.get(), H5P_DEFAULT), H5Gclose);
   if (!g.valid()) throw WorkError(shown_ + ": cannot create group " + name + ": " + hdf5_reason());
 }

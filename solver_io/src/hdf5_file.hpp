@@ -71,12 +71,20 @@ inline constexpr std::size_t compress_above_bytes = 1 << 20;
 // How File::write stores a dataset: contiguous up to compress_above_bytes; above, in chunks of
 // about chunk_bytes (whole rows), through the shuffle filter and deflate at deflate_level
 // (0: chunked, no filters). compress_above_bytes = SIZE_MAX: always contiguous.
+// Compressed chunks are filtered on `threads` threads (0: one per core, at most 8) and
+// written with H5Dwrite_chunk; the file's bytes do not depend on the thread count.
 struct WriteOptions {
   std::size_t compress_above_bytes = h5::compress_above_bytes;
   std::size_t chunk_bytes = 1 << 20;
   int deflate_level = 1;
   bool shuffle = true;
+  unsigned threads = 0;
 };
+
+// The threads that filter chunks when reading or writing: `requested`, or when 0 the default,
+// which set_filter_threads sets (0: one per core, at most 8).
+unsigned filter_threads(unsigned requested = 0);
+void set_filter_threads(unsigned threads);
 
 class File {
  public:

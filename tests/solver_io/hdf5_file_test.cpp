@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <vector>
@@ -305,6 +306,145 @@ TEST_F(Hdf5FileTest, MissingNotHdf5AndTruncatedFiles) {
   });
   EXPECT_EQ(message.rfind(cut + ":", 0), 0u) << message;
   EXPECT_NE(message.find("truncated"), std::string::npos) << message;
+}
+
+// The bytes of a file.
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// A dataset read with HDF5's own filter pipeline (H5Dread), not h5::File's threads.
+template <class T>
+std::vector<T> hdf5_read(const std::string& file, const char* name, hid_t memory_type,
+                         std::size_t count) {
+  std::vector<T> v(count);
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+  EXPECT_GE(H5Dread(d, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), 0) << name;
+  H5Dclose(d);
+  H5Fclose(f);
+  return v;
+}
+
+// Compressed chunks are shuffled and deflated on several threads and stored with
+// H5Dwrite_chunk: HDF5's own pipeline must read them back, the file must not depend on the
+// thread count, and partial last chunks and several batches of chunks must round-trip.
+TEST_F(Hdf5FileTest, ChunksFilteredOnThreadsAreOrdinaryShuffleDeflateChunks) {
+  const std::size_t n = 10007;  // a prime: the last chunk is partial
+  std::vector<std::int64_t> cells(3 * n);
+  std::vector<std::int32_t> markers(n);
+  std::vector<double> x(2 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) cells[3 * i + k] = std::int64_t((i * 7919 + 13 * k) % n);
+    markers[i] = int(i % 5) - 2;
+    x[2 * i] = std::sin(double(i));
+    x[2 * i + 1] = std::cos(double(i));
+  }
+  std::string first_bytes;
+  for (unsigned threads : {1u, 2u, 3u, 8u}) {
+    h5::WriteOptions o;
+    o.compress_above_bytes = 0;
+    o.chunk_bytes = 4096;  // dozens of chunks: more than one batch of 4 per thread
+    o.threads = threads;
+    const std::string file = path("t" + std::to_string(threads) + ".h5");
+    {
+      h5::File out = h5::File::create(file, file);
+      out.set_write_options(o);
+      out.write("/cells", cells.data(), {n, 3});
+      out.write("/markers", markers.data(), {n});
+      out.write("/x", x.data(), {n, 2});
+      out.close();
+    }
+    SCOPED_TRACE(threads);
+    EXPECT_EQ(hdf5_read<std::int64_t>(file, "/cells", H5T_NATIVE_INT64, cells.size()), cells);
+    EXPECT_EQ(hdf5_read<std::int32_t>(file, "/markers", H5T_NATIVE_INT32, n), markers);
+    EXPECT_EQ(hdf5_read<double>(file, "/x", H5T_NATIVE_DOUBLE, x.size()), x);
+    for (unsigned read_threads : {1u, 3u}) {
+      h5::set_filter_threads(read_threads);
+      const h5::File in = h5::File::open(file);
+      EXPECT_EQ(in.read<std::int64_t>("/cells", 2).data, cells);
+      EXPECT_EQ(in.read<std::int32_t>("/markers", 1).data, markers);
+      EXPECT_EQ(in.read<double>("/x", 2).data, x);
+    }
+    h5::set_filter_threads(0);
+    if (first_bytes.empty())
+      first_bytes = file_bytes(file);
+    else
+      EXPECT_TRUE(file_bytes(file) == first_bytes) << "the file depends on the thread count";
+  }
+}
+
+// What other writers make: HDF5's own shuffle + deflate, deflate alone, and a pipeline the
+// threaded reader leaves to HDF5 (Fletcher32 checksums first), each read back exactly.
+TEST_F(Hdf5FileTest, ReadsChunksFilteredByHdf5Itself) {
+  const std::size_t n = 5003;
+  std::vector<std::int64_t> v(2 * n);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::int64_t(i * i % 100003) - 5000;
+  for (int pipeline = 0; pipeline < 3; ++pipeline) {
+    const std::string file = path("p" + std::to_string(pipeline) + ".h5");
+    {
+      RawFile raw(file);
+      const hsize_t dims[2] = {n, 2}, chunk[2] = {700, 2};
+      const hid_t space = H5Screate_simple(2, dims, nullptr);
+      const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+      H5Pset_chunk(dcpl, 2, chunk);
+      if (pipeline == 2) H5Pset_fletcher32(dcpl);
+      if (pipeline != 1) H5Pset_shuffle(dcpl);
+      H5Pset_deflate(dcpl, 6);
+      const hid_t d =
+          H5Dcreate2(raw.id(), "/v", H5T_STD_I64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+      H5Dwrite(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+      H5Dclose(d);
+      H5Pclose(dcpl);
+      H5Sclose(space);
+    }
+    SCOPED_TRACE(pipeline);
+    EXPECT_EQ(h5::File::open(file).read<std::int64_t>("/v", 2).data, v);
+    EXPECT_EQ(h5::File::open(file).read<double>("/v", 2).data,
+              std::vector<double>(v.begin(), v.end()));
+  }
+}
+
+// A compressed chunk overwritten with garbage: an InputError naming the dataset.
+TEST_F(Hdf5FileTest, DamagedCompressedChunkIsAnInputError) {
+  const std::size_t n = 200000;
+  std::vector<std::int64_t> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = std::int64_t(i / 3);
+  const std::string file = path("damaged.h5");
+  {
+    h5::File out = h5::File::create(file, file);
+    out.write("/Mesh/cells", v.data(), {n});
+    out.close();
+  }
+  haddr_t address = 0;
+  hsize_t size = 0;
+  {
+    const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t d = H5Dopen2(f, "/Mesh/cells", H5P_DEFAULT);
+    const hid_t space = H5Dget_space(d);
+    hsize_t chunks = 0;
+    EXPECT_GE(H5Dget_num_chunks(d, space, &chunks), 0);
+    EXPECT_GE(chunks, 2u);
+    hsize_t offset[1];
+    unsigned mask = 0;
+    EXPECT_GE(H5Dget_chunk_info(d, space, 1, offset, &mask, &address, &size), 0);
+    H5Sclose(space);
+    H5Dclose(d);
+    H5Fclose(f);
+  }
+  ASSERT_GT(size, 16u);
+  {
+    std::fstream io(file, std::ios::binary | std::ios::in | std::ios::out);
+    io.seekp(std::streamoff(address));
+    const std::string garbage(size, '\x5a');
+    io.write(garbage.data(), std::streamsize(garbage.size()));
+  }
+  const std::string message = input_error([&] {
+    const h5::File in = h5::File::open(file);
+    in.read<std::int64_t>("/Mesh/cells", 1);
+  });
+  EXPECT_EQ(message.rfind(file + ":/Mesh/cells: cannot read the data", 0), 0u) << message;
 }
 
 TEST_F(Hdf5FileTest, CreateInAMissingFolderIsAWorkError) {

@@ -7,14 +7,17 @@
 #include <aftmesh/solver_io/hdf5_mesh.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <pugixml.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -268,6 +271,21 @@ TEST_F(Hdf5MeshTest, CompressionModes) {
   EXPECT_LT(fs::file_size(path("all.h5")), fs::file_size(path("none.h5")) / 2);
   expect_same(m, std::get<Mesh2>(read_hdf5_mesh(path("none.h5"))));
   expect_same(m, std::get<Mesh2>(read_hdf5_mesh(path("all.h5"))));
+}
+
+// The same mesh gives the same bytes (#11): no modification times in the object headers, and
+// chunks filtered on threads stored in order.
+TEST_F(Hdf5MeshTest, SameMeshSameBytes) {
+  Mesh2 m = test::square_mesh(400);  // cells 3.8 MB: chunked and compressed
+  m.vert_fields.push_back({"u", FieldKind::scalar, 1, std::vector<double>(m.num_verts(), 0.5)});
+  const auto bytes = [](const std::string& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  write_hdf5_mesh(path("a.h5"), m);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // times would differ now
+  write_hdf5_mesh(path("b.h5"), m);
+  EXPECT_TRUE(bytes(path("a.h5")) == bytes(path("b.h5")));
 }
 
 TEST_F(Hdf5MeshTest, FailingWriteLeavesTheTargetsIntact) {
