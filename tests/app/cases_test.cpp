@@ -1,7 +1,7 @@
 // Every case of cases/ (each folder with a domain.json, found when the tests run) meshed by the
 // tool as a user runs it: `aftmesh mesh` succeeds, `aftmesh quality` finds the mesh valid
 // (positive cells, conforming, boundary, area), with the boundary the generator reported and a
-// floor on the smallest angle (17.3.15).
+// floor on the smallest angle (17.3.15); and twice over, giving the same bytes.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -100,6 +100,24 @@ TEST_P(Case, MeshesToAValidMesh) {
   EXPECT_GT(min_angle, 0);
   if (!kStretched.count(GetParam())) {
     EXPECT_GT(min_angle, kMinAngleFloor) << r.out;
+  }
+}
+
+// Determinism (#11): the same domain and options give byte-identical files, run after run, in
+// the native HDF5 format (with its XDMF) and in Gmsh's.
+TEST_P(Case, SameInputSameBytes) {
+  const std::string domain = std::string(AFTMESH_CASES) + "/" + GetParam() + "/domain.json";
+  for (const char* run_dir : {"a", "b"}) {
+    fs::create_directories(dir_ / run_dir);
+    for (const char* file : {"mesh.h5", "mesh.msh"}) {
+      const Result r = run("mesh " + domain + " -o " + (dir_ / run_dir / file).string());
+      ASSERT_EQ(r.code, 0) << r.err;
+    }
+  }
+  for (const char* file : {"mesh.h5", "mesh.xdmf", "mesh_facets.xdmf", "mesh.msh"}) {
+    const std::string a = slurp(dir_ / "a" / file), b = slurp(dir_ / "b" / file);
+    EXPECT_FALSE(a.empty()) << file;
+    EXPECT_TRUE(a == b) << file << " differs between two runs";
   }
 }
 
