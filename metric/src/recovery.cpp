@@ -3,8 +3,8 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
-#include <Eigen/QR>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -67,6 +67,51 @@ bool on_boundary(const VertexGraph& g, Id v) {
     return nbrs != cells;
   else
     return 2 * nbrs != cells + 4;
+}
+
+// min |A x - b| by Householder QR with column pivoting (Golub & Van Loan, Matrix
+// Computations, 5.4.1), in place: A is n x M (n >= M), column-major with leading dimension ld,
+// and becomes R above its diagonal (the Householder vectors below); b becomes Q^T b. Column k
+// of R is column perm[k] of A, and |R_kk| does not increase with k. Written out because
+// Eigen's ColPivHouseholderQR allocates temporaries at each Householder step.
+template <int M>
+void pivoted_householder_qr(double* a, Eigen::Index ld, Eigen::Index n, double* b,
+                            std::array<int, M>& perm) {
+  auto col = [&](int j) { return a + j * ld; };
+  for (int k = 0; k < M; ++k) perm[k] = k;
+  for (int k = 0; k < M; ++k) {
+    // The remaining column of largest norm below row k (norms recomputed: M is small).
+    int p = k;
+    double best = -1;
+    for (int j = k; j < M; ++j) {
+      const double* c = col(j);
+      double s = 0;
+      for (Eigen::Index i = k; i < n; ++i) s += c[i] * c[i];
+      if (s > best) best = s, p = j;
+    }
+    if (p != k) {
+      std::swap_ranges(col(k), col(k) + n, col(p));
+      std::swap(perm[k], perm[p]);
+    }
+    double* x = col(k);
+    const double norm = std::sqrt(best);
+    if (norm == 0) continue;  // the remaining columns are zero: R_kk = 0
+    // H = I - tau v v^T with v = (1, x_tail / (x_k - beta)) maps x to beta e_k.
+    const double beta = x[k] >= 0 ? -norm : norm;
+    const double tau = (beta - x[k]) / beta;
+    const double scale = 1 / (x[k] - beta);
+    for (Eigen::Index i = k + 1; i < n; ++i) x[i] *= scale;
+    x[k] = beta;
+    auto reflect = [&](double* y) {
+      double w = y[k];
+      for (Eigen::Index i = k + 1; i < n; ++i) w += x[i] * y[i];
+      w *= tau;
+      y[k] -= w;
+      for (Eigen::Index i = k + 1; i < n; ++i) y[i] -= w * x[i];
+    };
+    for (int j = k + 1; j < M; ++j) reflect(col(j));
+    reflect(b);
+  }
 }
 
 // Least-squares quadratic fit on vertex patches (Zienkiewicz-Zhu style patch fit). The patch
@@ -187,9 +232,9 @@ class PatchFit {
       rhs_[i] = values_[patch_[i]] - fv;
     }
 
-    Eigen::Ref<Rows> a(rows_.topRows(m));
-    const Eigen::ColPivHouseholderQR<Eigen::Ref<Rows>> qr(a);
-    const auto r = qr.matrixQR();
+    std::array<int, num_coefficients> perm;
+    pivoted_householder_qr<num_coefficients>(rows_.data(), rows_.rows(), m, rhs_.data(), perm);
+    auto r = [&](int i, int j) { return rows_(i, j); };
     const double r_max = std::abs(r(0, 0));
     int rank = 0;
     while (rank < num_coefficients && std::abs(r(rank, rank)) > rank_tolerance * r_max) ++rank;
@@ -199,13 +244,15 @@ class PatchFit {
     if (!well_conditioned && !force) return false;
     if (rank < num_coefficients) ++out.rank_deficient;
 
-    auto b = rhs_.head(m);
-    b.applyOnTheLeft(qr.householderQ().adjoint());
+    // R z = Q^T b on the first `rank` pivoted columns, the others zero.
     Coefficients z = Coefficients::Zero();
-    z.head(rank) = b.head(rank);
-    r.topLeftCorner(rank, rank).template triangularView<Eigen::Upper>().solveInPlace(z.head(rank));
+    for (int k = rank - 1; k >= 0; --k) {
+      double t = rhs_[k];
+      for (int j = k + 1; j < rank; ++j) t -= r(k, j) * z[j];
+      z[k] = t / r(k, k);
+    }
     Coefficients coef;
-    for (int k = 0; k < num_coefficients; ++k) coef[qr.colsPermutation().indices()[k]] = z[k];
+    for (int k = 0; k < num_coefficients; ++k) coef[perm[k]] = z[k];
 
     const Vector<Dim> grad_y = coef.template segment<Dim>(1);
     const Matrix<Dim> hess_y = unpack_symmetric<Dim>(coef.data() + 1 + Dim);
