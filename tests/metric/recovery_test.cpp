@@ -328,6 +328,21 @@ TEST(RecoveryConvergence, DoubleL2_3D) {
   hessian_orders<3, Smooth3>("double L2, jiggled", 6, 0.3, RecoveryMethod::double_l2);
 }
 
+// Same mesh and values, same bits.
+TEST(RecoveryLeastSquares, Deterministic) {
+  const Mesh3 m = jiggled_mesh<3>(4, 0.3, 5);
+  const std::vector<double> values = sample<3>(m, Smooth3());
+  for (RecoveryMethod method : {RecoveryMethod::least_squares, RecoveryMethod::double_l2}) {
+    const Recovered<3> a = recover_derivatives<3>(m, values, method);
+    const Recovered<3> b = recover_derivatives<3>(m, values, method);
+    for (Id v = 0; v < m.num_verts(); ++v) {
+      EXPECT_EQ(a.gradient[v], b.gradient[v]);
+      EXPECT_EQ(a.hessian[v], b.hessian[v]);
+      EXPECT_EQ(a.hessian[v], a.hessian[v].transpose());
+    }
+  }
+}
+
 TEST(RecoveryErrors, WrongNumberOfValues) {
   const Mesh2 m = test::square_mesh(2);
   const std::vector<double> values(5, 1.0);
