@@ -117,6 +117,7 @@ void add_mesh_command(CLI::App& app, Run& run) {
   struct Options {
     std::string domain, output;
     double size = 0;
+    double max_elements = MeshLimits{}.max_triangles;
     bool timings = false;
   };
   auto o = std::make_shared<Options>();
@@ -125,6 +126,9 @@ void add_mesh_command(CLI::App& app, Run& run) {
   cmd->add_option("-o,--output", o->output, "Mesh to write (.mesh, .msh, .vtu, .h5, .xdmf, .cgns)")
       ->required();
   cmd->add_option("--size", o->size, "Override the spacing with a uniform isotropic size H")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-elements", o->max_elements,
+                  "Refuse a size field that asks for more triangles than this (default 5e7)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--timings", o->timings,
                 "Print the time of each stage and the generator's counts on stdout");
@@ -157,7 +161,9 @@ void add_mesh_command(CLI::App& app, Run& run) {
       Boundary2 boundary;
       {
         Progress progress("discretizing the boundary");
-        boundary = discretize_boundary(domain, *field);
+        MeshLimits limits;
+        limits.max_triangles = o->max_elements;
+        boundary = discretize_boundary(domain, *field, limits);
       }
       lap("reading and discretizing");
       for (const std::string& w : boundary.warnings)
@@ -165,7 +171,10 @@ void add_mesh_command(CLI::App& app, Run& run) {
       Aft2Result result;
       {
         Progress progress("generating triangles");
-        result = advance_front_2d(boundary.front, *field);
+        // The prediction is an estimate: the generator stops at 4 times the limit.
+        Aft2Options aft;
+        aft.max_triangles = std::size_t(std::min(4 * o->max_elements, 4e18));
+        result = advance_front_2d(boundary.front, *field, aft);
       }
       lap("advancing front (17.3.11)");
       if (result.status != Aft2Result::Status::done)

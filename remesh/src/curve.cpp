@@ -1,11 +1,20 @@
+#include <aftmesh/core/error.hpp>
 #include <aftmesh/remesh/curve.hpp>
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace aftmesh {
+
+std::string format_count(double n) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", n);
+  return buf;
+}
 
 Curve2::Curve2(Kind kind, std::vector<Vector<2>> points, int marker)
     : kind_(kind), points_(std::move(points)), marker_(marker) {
@@ -116,13 +125,23 @@ double metric_length(const Curve2& curve, int span, const SizeField<2>& field) {
   return tabulate(curve, span, field, hint).length.back();
 }
 
-std::vector<Vector<2>> discretize(const Curve2& curve, const SizeField<2>& field) {
+std::vector<Vector<2>> discretize(const Curve2& curve, const SizeField<2>& field,
+                                  double max_sides) {
   Id hint = no_id;
   std::vector<Vector<2>> nodes{curve.points().front()};
   // A polyline keeps every point: each segment on its own. A spline is one piece whose spans
   // are walked in sequence.
   std::vector<LengthTable> tables;
-  for (int s = 0; s < curve.spans(); ++s) tables.push_back(tabulate(curve, s, field, hint));
+  double total = 0;
+  for (int s = 0; s < curve.spans(); ++s) {
+    tables.push_back(tabulate(curve, s, field, hint));
+    total += tables.back().length.back();
+  }
+  if (!(total <= max_sides))  // NaN too
+    throw InputError("", "",
+                     "the size field asks for " + format_count(total) +
+                         " boundary sides on this curve, more than the limit of " +
+                         format_count(max_sides) + " (a spacing far below the curve's length?)");
   auto emit = [&](int first_span, int last_span) {
     double length = 0;
     for (int s = first_span; s <= last_span; ++s) length += tables[s].length.back();

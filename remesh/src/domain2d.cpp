@@ -4,6 +4,7 @@
 #include <aftmesh/metric/mesh_control.hpp>
 #include <aftmesh/remesh/domain2d.hpp>
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <fstream>
@@ -122,16 +123,27 @@ Domain2 read_domain_2d(const std::string& path) {
   return domain_from_json(read_json_file(path), path);
 }
 
-Boundary2 discretize_boundary(const Domain2& domain, const SizeField<2>& field) {
+Boundary2 discretize_boundary(const Domain2& domain, const SizeField<2>& field,
+                              const MeshLimits& limits) {
   const std::string& file = domain.file;
   Boundary2 out;
   std::vector<std::vector<Vector<2>>> rings;
   std::vector<std::vector<int>> ring_markers;
-  for (const auto& loop : domain.loops) {
+  double sides = 0;
+  for (std::size_t l = 0; l < domain.loops.size(); ++l) {
+    const auto& loop = domain.loops[l];
     std::vector<Vector<2>> ring;
     std::vector<int> markers;
-    for (const Curve2& c : loop) {
-      const std::vector<Vector<2>> nodes = discretize(c, field);
+    for (std::size_t k = 0; k < loop.size(); ++k) {
+      const Curve2& c = loop[k];
+      std::vector<Vector<2>> nodes;
+      try {
+        nodes = discretize(c, field, limits.max_boundary_sides - sides);
+      } catch (const InputError& e) {
+        throw InputError(file, "loop " + std::to_string(l) + ", curve " + std::to_string(k),
+                         e.what());
+      }
+      sides += double(nodes.size() - 1);
       for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
         ring.push_back(nodes[i]);
         markers.push_back(c.marker());
@@ -222,7 +234,56 @@ Boundary2 discretize_boundary(const Domain2& domain, const SizeField<2>& field) 
       out.front.markers.push_back(ring_markers[l][i]);
     }
   }
+  const double predicted = predict_triangles(out, field);
+  if (!(predicted <= limits.max_triangles))
+    throw InputError(file, "",
+                     "the size field asks for about " + format_count(predicted) +
+                         " triangles, more than the limit of " +
+                         format_count(limits.max_triangles) +
+                         " (check the spacing's units; `aftmesh mesh --max-elements N` raises "
+                         "the limit)");
   return out;
+}
+
+double predict_triangles(const Boundary2& boundary, const SizeField<2>& field) {
+  const Front2& f = boundary.front;
+  if (f.sides.empty()) return 0;
+  Vector<2> lo = f.points[f.sides[0][0]], hi = lo;
+  for (const auto& side : f.sides)
+    for (Id v : side) lo = lo.cwiseMin(f.points[v]), hi = hi.cwiseMax(f.points[v]);
+  constexpr int cells = 128;
+  const Vector<2> step = (hi - lo) / cells;
+  if (!(step.x() > 0 && step.y() > 0)) return 0;
+  // Scanlines through the cell centres: the crossings of each row with the sides, sorted,
+  // bound the intervals inside (even-odd rule).
+  std::vector<std::vector<double>> crossings(cells);
+  for (const auto& [a, b] : f.sides) {
+    const Vector<2>& p = f.points[a];
+    const Vector<2>& q = f.points[b];
+    const double y0 = std::min(p.y(), q.y()), y1 = std::max(p.y(), q.y());
+    const int first = std::max(0, int(std::ceil((y0 - lo.y()) / step.y() - 0.5)));
+    const int last = std::min(cells - 1, int(std::floor((y1 - lo.y()) / step.y() - 0.5)));
+    for (int j = first; j <= last; ++j) {
+      const double y = lo.y() + (j + 0.5) * step.y();
+      if (y < y0 || y >= y1) continue;  // half-open: a vertex on the row counts once
+      crossings[j].push_back(p.x() + (y - p.y()) / (q.y() - p.y()) * (q.x() - p.x()));
+    }
+  }
+  double metric_area = 0;
+  Id hint = no_id;
+  for (int j = 0; j < cells; ++j) {
+    std::vector<double>& xs = crossings[j];
+    std::sort(xs.begin(), xs.end());
+    for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
+      const int i0 = std::max(0, int(std::ceil((xs[k] - lo.x()) / step.x() - 0.5)));
+      const int i1 = std::min(cells - 1, int(std::floor((xs[k + 1] - lo.x()) / step.x() - 0.5)));
+      for (int i = i0; i <= i1; ++i) {
+        const Vector<2> x = lo + Vector<2>((i + 0.5) * step.x(), (j + 0.5) * step.y());
+        metric_area += std::abs(field.transformation(x, &hint).determinant());
+      }
+    }
+  }
+  return metric_area * step.x() * step.y() / (std::sqrt(3.0) / 4);
 }
 
 }  // namespace aftmesh

@@ -69,6 +69,24 @@ TEST(Cli, BadInputNamesTheFileAndTheLine) {
   EXPECT_EQ(r.err, "aftmesh: error: " + temp("absent.mesh") + ": cannot open the file\n");
 }
 
+// A size field that asks for far too many triangles is refused at once (#11), and
+// --max-elements moves the limit.
+TEST(Cli, MeshRefusesARunawaySizeField) {
+  const std::string out = temp("never.mesh");
+  Result r = run("mesh " AFTMESH_CASES "/square/domain.json --size 1e-4 -o " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("asks for about 2.31e+08 triangles, more than the limit of 5e+07"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  r = run("mesh " AFTMESH_CASES "/square/domain.json --size 0.05 --max-elements 100 -o " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("limit of 100"), std::string::npos) << r.err;
+  r = run("mesh " AFTMESH_CASES "/square/domain.json --size 0.05 --max-elements 2000 -o " + out);
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
 TEST(Cli, MeshTheSquareThenCheckIt) {
   const std::string out = temp("square.mesh");
   Result r = run("mesh " AFTMESH_CASES "/square/domain.json -o " + out + " --size 0.1");

@@ -8,6 +8,7 @@
 #include <aftmesh/remesh/quality.hpp>
 
 #include <cmath>
+#include <memory>
 #include <random>
 
 namespace aftmesh {
@@ -124,6 +125,71 @@ TEST(Aft2d, RandomMultiplyConnectedDomainsAreAllValid) {
     ++runs;
   }
   EXPECT_EQ(runs, 500);
+}
+
+// The predicted triangle count (#11: the guard against a runaway size field) is close to what
+// the generator makes, for constant, graded and stretched fields.
+TEST(Aft2d, PredictedTriangleCountIsCloseToTheMesh) {
+  const double a = M_PI / 6;
+  const json square = polygon_loop({{0, 0}, {1, 0}, {1, 1}, {0, 1}}, 1);
+  const json ring =
+      polygon_loop(star(*std::make_unique<std::mt19937_64>(3), {0.5, 0.5}, 0.2, 12, false), 2);
+  const json spacings[] = {
+      0.02,
+      {{"constant", {{"spacing", 0.1}}},
+       {"sources",
+        {{{"type", "point"},
+          {"points", {{0.5, 0.2}}},
+          {"delta1", 0.01},
+          {"D", 0.1},
+          {"xc", 0.3}}}}},
+      {{"constant",
+        {{"directions", {{std::cos(a), std::sin(a)}, {-std::sin(a), std::cos(a)}}},
+         {"spacings", {0.1, 0.01}}}}}};
+  for (const json& spacing : spacings) {
+    for (bool hole : {false, true}) {
+      json loops = json::array({square});
+      if (hole) loops.push_back(ring);
+      const json spec = {{"loops", loops}, {"spacing", spacing}};
+      const Domain2 d = domain_from_json(spec, "test.json");
+      const Meshed m = mesh_domain(spec, false);
+      expect_valid(m, spacing.dump());
+      const double predicted = predict_triangles(m.boundary, *d.spacing);
+      const double made = double(m.result.mesh.num_cells());
+      EXPECT_GT(predicted, 0.75 * made) << spacing.dump() << " hole " << hole;
+      EXPECT_LT(predicted, 1.33 * made) << spacing.dump() << " hole " << hole;
+    }
+  }
+}
+
+TEST(Aft2d, SizeFieldsAskingForTooMuchAreRejectedBeforeMeshing) {
+  const json square = polygon_loop({{0, 0}, {1, 0}, {1, 1}, {0, 1}}, 1);
+  auto message = [](const json& spec, const MeshLimits& limits) {
+    const Domain2 d = domain_from_json(spec, "big.json");
+    try {
+      discretize_boundary(d, *d.spacing, limits);
+    } catch (const InputError& e) {
+      return e.message();
+    }
+    return std::string("no error");
+  };
+  // 1e-9 on a unit square (one curve): 4e9 boundary sides; refused before they are made.
+  EXPECT_EQ(message({{"loops", {square}}, {"spacing", 1e-9}}, {}),
+            "big.json:loop 0, curve 0: the size field asks for 4e+09 boundary sides on this "
+            "curve, more than the limit of 5e+07 (a spacing far below the curve's length?)");
+  // 1e-4: 4e4 sides, fine; 2.3e8 triangles, not.
+  const std::string many = message({{"loops", {square}}, {"spacing", 1e-4}}, {});
+  EXPECT_EQ(many.rfind("big.json: the size field asks for about 2.31e+08 triangles, more than "
+                       "the limit of 5e+07",
+                       0),
+            0u)
+      << many;
+  MeshLimits low;
+  low.max_triangles = 100;
+  EXPECT_NE(message({{"loops", {square}}, {"spacing", 0.05}}, low).find("about 924 triangles"),
+            std::string::npos);
+  low.max_triangles = 1000;
+  EXPECT_EQ(message({{"loops", {square}}, {"spacing", 0.05}}, low), "no error");
 }
 
 // Strongly graded fields (a point source 75 times finer than the rest) take the ADT path of

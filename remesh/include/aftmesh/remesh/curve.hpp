@@ -35,8 +35,14 @@ class Curve2 {
 };
 
 // The nodes of one curve, first and last included, at equal steps of metric arc length
-// (17.3.10). A polyline is discretized segment by segment, keeping its points.
-std::vector<Vector<2>> discretize(const Curve2& curve, const SizeField<2>& field);
+// (17.3.10). A polyline is discretized segment by segment, keeping its points. More than
+// `max_sides` sides (a size field far below the curve's length) is an InputError (no file: the
+// caller names it) saying how many the field asks for.
+std::vector<Vector<2>> discretize(const Curve2& curve, const SizeField<2>& field,
+                                  double max_sides = 5e7);
+
+// A count for messages: "3.2e+09", "5e+07", "1.2e+03".
+std::string format_count(double n);
 
 // The metric length of a curve span (for tests and statistics).
 double metric_length(const Curve2& curve, int span, const SizeField<2>& field);

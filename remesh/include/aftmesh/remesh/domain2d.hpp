@@ -29,10 +29,26 @@ struct Boundary2 {
   std::vector<std::string> warnings;  // repairs made (reversed loops)
 };
 
+// Guards against a size field that asks for far more than anyone means (#11: a spacing typed
+// in millimetres for a domain in metres): more boundary sides than max_boundary_sides, or
+// about more triangles than max_triangles (predict_triangles), is an InputError before any
+// triangle is made. Both can be raised (`aftmesh mesh --max-elements`).
+struct MeshLimits {
+  double max_boundary_sides = 5e7;
+  double max_triangles = 5e7;
+};
+
 // 17.3.10 for every curve, then the checks that need the discretized loops: loops that cross
 // themselves or each other (named, with the place), a hole outside the outer loop, a loop inside
-// a hole, a degenerate (zero-area) loop. A loop with the wrong orientation is reversed, with a
-// warning. Throws InputError.
-Boundary2 discretize_boundary(const Domain2& domain, const SizeField<2>& field);
+// a hole, a degenerate (zero-area) loop; then the limits. A loop with the wrong orientation is
+// reversed, with a warning. Throws InputError.
+Boundary2 discretize_boundary(const Domain2& domain, const SizeField<2>& field,
+                              const MeshLimits& limits = {});
+
+// About how many triangles the field asks for inside the boundary: the metric area
+// ∫ sqrt(det M) over the region, sampled at the centres of a 128 x 128 grid over its box,
+// over the area of the unit equilateral triangle (sqrt(3)/4). An estimate: a source smaller
+// than the grid's cells is missed.
+double predict_triangles(const Boundary2& boundary, const SizeField<2>& field);
 
 }  // namespace aftmesh
