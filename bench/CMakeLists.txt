@@ -33,3 +33,9 @@ target_link_libraries(hdf5_bench PRIVATE aftmesh::solver_io aftmesh::metric HDF5
 target_include_directories(hdf5_bench PRIVATE ${PROJECT_SOURCE_DIR}/solver_io/src
   ${PROJECT_SOURCE_DIR}/tests/support)
 aftmesh_set_warnings(hdf5_bench)
+
+# Ceres smoothing of a noisy nodal metric field, 10^5 vertices (metric/smoothing.hpp, #6).
+add_executable(metric_smoothing_bench metric_smoothing_bench.cpp)
+target_link_libraries(metric_smoothing_bench PRIVATE aftmesh::metric CLI11::CLI11)
+target_include_directories(metric_smoothing_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+aftmesh_set_warnings(metric_smoothing_bench)
