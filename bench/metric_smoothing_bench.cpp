@@ -34,13 +34,17 @@ int main(int argc, char** argv) {
   app.add_option("--huber", o.huber_scale, "Huber scale of the misfit (0: none)");
   app.add_option("--iterations", o.max_iterations, "max iterations");
   app.add_option("--tolerance", o.function_tolerance, "function tolerance");
+  bool second = false;
+  app.add_flag("--second-differences", second, "second-difference smoothness");
   bool verbose = false;
   app.add_flag("--verbose", verbose, "print Ceres' full report");
   CLI11_PARSE(app, argc, argv);
+  if (second) o.smoothness = Smoothness::second_differences;
   o.linear_solver = solver == "cholesky" ? SmoothingLinearSolver::sparse_normal_cholesky
                     : solver == "eigen"  ? SmoothingLinearSolver::sparse_normal_cholesky_eigen
                                          : SmoothingLinearSolver::cgnr;
 
+  bench::keep_freed_memory();
   const double t0 = bench::wall_seconds();
   const Mesh2 mesh = test::square_mesh(n);
   std::mt19937_64 rng(1);
@@ -60,15 +64,18 @@ int main(int argc, char** argv) {
   for (Id s = 0; s < mesh.num_verts() / 1000; ++s) raw[pick(rng)] *= 25.0;
   const double t1 = bench::wall_seconds();
 
+  const double c1 = bench::cpu_seconds();
   const auto r = smooth_metric_field(mesh, raw, o);
-  const double t2 = bench::wall_seconds();
+  const double t2 = bench::wall_seconds(), c2 = bench::cpu_seconds();
 
   const auto edges = mesh_edges(mesh);
   const auto& rep = r.report;
   std::printf("metric_smoothing_bench: %u vertices, %zu edges, solver %s, %d thread(s)\n",
               mesh.num_verts(), rep.edges, solver.c_str(), o.num_threads);
-  std::printf("setup %.3f s, smooth_metric_field %.3f s wall (Ceres solve %.3f s)\n", t1 - t0,
-              t2 - t1, rep.seconds);
+  std::printf(
+      "setup %.3f s, smooth_metric_field %.3f s wall, %.3f s CPU of this thread (Ceres solve "
+      "%.3f s wall)\n",
+      t1 - t0, t2 - t1, c2 - c1, rep.seconds);
   std::printf("cost %.6g -> %.6g: fit %.6g, smooth %.6g, gradation %.6g\n", rep.initial.total(),
               rep.final.total(), rep.final.fit, rep.final.smooth, rep.final.gradation);
   std::printf("%d iterations, %s (%s)\n", rep.iterations, rep.termination.c_str(),

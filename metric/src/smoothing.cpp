@@ -113,6 +113,26 @@ struct EdgeResidual {
   }
 };
 
+// Second differences (Smoothness::second_differences): scale * (L_i - sum_j lambda_j L_j) over
+// vertex i and its neighbours j, lambda the minimum-norm affine weights with
+// sum_j lambda_j x_j = x_i, so that the residual vanishes for log-metrics linear in x,
+// boundary vertices included (lambda may be negative there). Parameter block 0 is L_i.
+template <int Dim>
+struct SecondDifferenceResidual {
+  std::vector<double> lambda;  // one per neighbour
+  double scale;
+  template <typename T>
+  bool operator()(T const* const* l, T* r) const {
+    constexpr Packed<Dim> f = frobenius_weights<Dim>();
+    for (int k = 0; k < components<Dim>; ++k) {
+      T d = l[0][k];
+      for (std::size_t j = 0; j < lambda.size(); ++j) d -= lambda[j] * l[j + 1][k];
+      r[k] = (scale * f[k]) * d;
+    }
+    return true;
+  }
+};
+
 template <int Dim>
 double cell_measure(const SimplexMesh<Dim>& mesh, Id c) {
   const auto v = mesh.cell(c);
@@ -224,15 +244,64 @@ MetricSmoothingResult<Dim> smooth_metric_field(const SimplexMesh<Dim>& mesh,
             "", "vertex " + std::to_string(p),
             "vertices " + std::to_string(p) + " and " + std::to_string(q) + " of an edge coincide");
       const double l_pq = std::min(metric_length<Dim>(raw[p], e), metric_length<Dim>(raw[q], e));
+      const double smooth_scale = options.smoothness == Smoothness::edge_differences
+                                      ? std::sqrt(options.smooth_weight) / l_pq
+                                      : 0.0;
       const EdgeResidual<Dim> t{p,
                                 q,
-                                {std::sqrt(options.smooth_weight) / l_pq},
+                                {smooth_scale},
                                 {quadratic_form_weights<Dim>(e / length), length, ln_beta,
                                  std::sqrt(options.gradation_weight)}};
       edge_terms.push_back(t);
       problem.AddResidualBlock(
           new ceres::AutoDiffCostFunction<EdgeResidual<Dim>, K + 1, K, K>(new EdgeResidual<Dim>(t)),
           nullptr, x.data() + std::size_t(p) * K, x.data() + std::size_t(q) * K);
+    }
+  }
+
+  // Second differences: vertex -> neighbours (CSR) from the edges.
+  std::vector<Id> vert2vert_offsets, vert2vert;
+  std::vector<SecondDifferenceResidual<Dim>> second_terms;
+  if (options.smoothness == Smoothness::second_differences && options.smooth_weight > 0) {
+    vert2vert_offsets.assign(n + 1, 0);
+    for (const auto& [p, q] : edges) ++vert2vert_offsets[p + 1], ++vert2vert_offsets[q + 1];
+    for (Id i = 0; i < n; ++i) vert2vert_offsets[i + 1] += vert2vert_offsets[i];
+    vert2vert.resize(vert2vert_offsets[n]);
+    std::vector<Id> fill(vert2vert_offsets.begin(), vert2vert_offsets.end() - 1);
+    for (const auto& [p, q] : edges) vert2vert[fill[p]++] = q, vert2vert[fill[q]++] = p;
+    second_terms.resize(n);
+    for (Id i = 0; i < n; ++i) {
+      const Id begin = vert2vert_offsets[i], deg = vert2vert_offsets[i + 1] - begin;
+      // A lambda = (1, x_i): A's columns (1, x_j - x_i) relative to x_i for conditioning;
+      // lambda = A^T (A A^T)^-1 (1, 0).
+      Eigen::Matrix<double, Dim + 1, Eigen::Dynamic> a(Dim + 1, deg);
+      double mean_length = 0;
+      for (Id j = 0; j < deg; ++j) {
+        const Id v = vert2vert[begin + j];
+        const Vector<Dim> e = mesh.point(v) - mesh.point(i);
+        a(0, j) = 1;
+        a.template bottomRows<Dim>().col(j) = e;
+        mean_length += std::min(metric_length<Dim>(raw[i], e), metric_length<Dim>(raw[v], e));
+      }
+      mean_length /= std::max<Id>(deg, 1);
+      const Eigen::Matrix<double, Dim + 1, Dim + 1> gram = a * a.transpose();
+      Eigen::Matrix<double, Dim + 1, 1> rhs = Eigen::Matrix<double, Dim + 1, 1>::Zero();
+      rhs[0] = 1;
+      const Eigen::FullPivLU<Eigen::Matrix<double, Dim + 1, Dim + 1>> lu(gram);
+      if (deg <= Dim || lu.rank() < Dim + 1) continue;  // neighbours in a line: no term
+      const Eigen::VectorXd lambda = a.transpose() * lu.solve(rhs);
+      SecondDifferenceResidual<Dim>& t = second_terms[i];
+      t.lambda.assign(lambda.data(), lambda.data() + deg);
+      // Per unit metric length squared: a second difference is h^2 times a second derivative.
+      t.scale = std::sqrt(options.smooth_weight) / (mean_length * mean_length);
+      auto* cost = new ceres::DynamicAutoDiffCostFunction<SecondDifferenceResidual<Dim>, 4>(
+          new SecondDifferenceResidual<Dim>(t));
+      std::vector<double*> blocks{x.data() + std::size_t(i) * K};
+      for (Id j = 0; j <= deg; ++j) cost->AddParameterBlock(K);
+      for (Id j = 0; j < deg; ++j)
+        blocks.push_back(x.data() + std::size_t(vert2vert[begin + j]) * K);
+      cost->SetNumResiduals(K);
+      problem.AddResidualBlock(cost, nullptr, blocks);
     }
   }
 
@@ -256,6 +325,15 @@ MetricSmoothingResult<Dim> smooth_metric_field(const SimplexMesh<Dim>& mesh,
       t(x.data() + std::size_t(t.p) * K, x.data() + std::size_t(t.q) * K, re.data());
       for (int k = 0; k < K; ++k) c.smooth += re[k] * re[k];
       c.gradation += re[K] * re[K];
+    }
+    std::vector<const double*> blocks;
+    for (Id i = 0; i < Id(second_terms.size()); ++i) {
+      if (second_terms[i].lambda.empty()) continue;
+      blocks.assign(1, x.data() + std::size_t(i) * K);
+      for (Id j = vert2vert_offsets[i]; j < vert2vert_offsets[i + 1]; ++j)
+        blocks.push_back(x.data() + std::size_t(vert2vert[j]) * K);
+      second_terms[i](blocks.data(), r.data());
+      for (double v : r) c.smooth += v * v;
     }
     return c;
   };

@@ -73,9 +73,7 @@ TEST(MetricSmoothing, NoSmoothingReturnsTheRawMetric) {
 // vertices, whose edges all point inwards: first-order smoothing pulls the boundary values
 // towards the interior's, and the error decays over a few metric lengths inwards (measured:
 // 0.16 on the boundary, 0.05 four layers in, 0.008 at the centre, for w_smooth = 1).
-TEST(MetricSmoothing, LinearInLogFieldIsReproduced) {
-  const int n = 20;
-  const Mesh2 mesh = test::square_mesh(n);
+std::vector<Matrix<2>> linear_in_log_field(const Mesh2& mesh, int n) {
   Matrix<2> l0 = log_spd<2>(metric2(0.3, 2.0 / n, 3.0 / n));
   Matrix<2> lx, ly;
   lx << -0.6, 0.2, 0.2, -0.3;
@@ -83,6 +81,13 @@ TEST(MetricSmoothing, LinearInLogFieldIsReproduced) {
   std::vector<Matrix<2>> raw(mesh.num_verts());
   for (Id v = 0; v < mesh.num_verts(); ++v)
     raw[v] = exp_symmetric<2>(l0 + mesh.point(v)[0] * lx + mesh.point(v)[1] * ly);
+  return raw;
+}
+
+TEST(MetricSmoothing, LinearInLogFieldIsReproduced) {
+  const int n = 20;
+  const Mesh2 mesh = test::square_mesh(n);
+  const auto raw = linear_in_log_field(mesh, n);
   const auto r = smooth_metric_field(mesh, raw);
   const auto edges = mesh_edges(mesh);
   EXPECT_EQ(count_gradation_violations(mesh, edges, raw, 1.5), 0u);
@@ -100,12 +105,42 @@ TEST(MetricSmoothing, LinearInLogFieldIsReproduced) {
   EXPECT_EQ(r.report.termination, "CONVERGENCE");
 }
 
-TEST(MetricSmoothing, NoisyFieldGradesBetter) {
+// Second differences vanish on it, boundary included (jiggled mesh: no symmetric stencils).
+TEST(MetricSmoothing, SecondDifferencesKeepALinearInLogField) {
+  const int n = 20;
+  Mesh2 mesh = test::square_mesh(n);
+  test::jiggle(mesh, 0.2 / n, 11);
+  const auto raw = linear_in_log_field(mesh, n);
+  MetricSmoothingOptions o;
+  o.smoothness = Smoothness::second_differences;
+  const auto r = smooth_metric_field(mesh, raw, o);
+  EXPECT_LT(r.report.initial.total(), 1e-20);
+  for (Id v = 0; v < mesh.num_verts(); ++v)
+    EXPECT_LT((log_spd<2>(r.metrics[v]) - log_spd<2>(raw[v])).norm(), 1e-8) << "vertex " << v;
+  // Any departure costs: a noisy copy is pulled back towards the field, boundary included.
+  auto noisy = noisy_field(mesh, n, 12);
+  for (Id v = 0; v < mesh.num_verts(); ++v)
+    noisy[v] = exp_symmetric<2>(log_spd<2>(raw[v]) + log_spd<2>(noisy[v]) -
+                                log_spd<2>(smooth_field(mesh.point(v), n)));
+  const auto s = smooth_metric_field(mesh, noisy, o);
+  double before = 0, after = 0;
+  for (Id v = 0; v < mesh.num_verts(); ++v) {
+    before += (log_spd<2>(noisy[v]) - log_spd<2>(raw[v])).squaredNorm();
+    after += (log_spd<2>(s.metrics[v]) - log_spd<2>(raw[v])).squaredNorm();
+  }
+  EXPECT_LT(after, 0.1 * before);
+}
+
+class NoisyField : public testing::TestWithParam<Smoothness> {};
+
+TEST_P(NoisyField, GradesBetter) {
   const int n = 30;
   Mesh2 mesh = test::square_mesh(n);
   test::jiggle(mesh, 0.2 / n, 7);
   const auto raw = noisy_field(mesh, n, 2);
-  const auto r = smooth_metric_field(mesh, raw);
+  MetricSmoothingOptions o;
+  o.smoothness = GetParam();
+  const auto r = smooth_metric_field(mesh, raw, o);
   const auto edges = mesh_edges(mesh);
   const std::size_t raw_violations = count_gradation_violations(mesh, edges, raw, 1.5);
   const std::size_t violations = count_gradation_violations(mesh, edges, r.metrics, 1.5);
@@ -136,6 +171,10 @@ TEST(MetricSmoothing, NoisyFieldGradesBetter) {
   EXPECT_LE(far, 6u * 8u);  // a spike's vertex and its neighbours
 }
 
+INSTANTIATE_TEST_SUITE_P(MetricSmoothing, NoisyField,
+                         testing::Values(Smoothness::edge_differences,
+                                         Smoothness::second_differences));
+
 TEST(MetricSmoothing, Deterministic) {
   const int n = 12;
   const Mesh2 mesh = test::square_mesh(n);
@@ -161,7 +200,9 @@ TEST(MetricSmoothing, CgnrAgreesWithCholesky) {
   EXPECT_NEAR(a.report.final.total(), b.report.final.total(), 1e-3 * a.report.final.total());
 }
 
-TEST(MetricSmoothing, ThreeDimensions) {
+class ThreeDimensions : public testing::TestWithParam<Smoothness> {};
+
+TEST_P(ThreeDimensions, SpikesAndNoiseAreSmoothed) {
   const int n = 6;
   Mesh3 mesh = test::cube_mesh(n);
   std::vector<Matrix<3>> raw(mesh.num_verts());
@@ -177,7 +218,9 @@ TEST(MetricSmoothing, ThreeDimensions) {
     raw[v] = metric_tensor(p);
   }
   for (Id v : {Id(40), Id(100), Id(200)}) raw[v] *= 25.0;
-  const auto r = smooth_metric_field(mesh, raw);
+  MetricSmoothingOptions o;
+  o.smoothness = GetParam();
+  const auto r = smooth_metric_field(mesh, raw, o);
   const auto edges = mesh_edges(mesh);
   // Axis edges, one diagonal per square face, one per cube.
   EXPECT_EQ(edges.size(), std::size_t(3 * n * (n + 1) * (n + 1) + 3 * n * n * (n + 1) + n * n * n));
@@ -189,6 +232,10 @@ TEST(MetricSmoothing, ThreeDimensions) {
   EXPECT_EQ(count_refinement_spots(mesh, edges, r.metrics, 0.01), 0u);
   for (const auto& m : r.metrics) ASSERT_TRUE(spd<3>(m));
 }
+
+INSTANTIATE_TEST_SUITE_P(MetricSmoothing, ThreeDimensions,
+                         testing::Values(Smoothness::edge_differences,
+                                         Smoothness::second_differences));
 
 TEST(MetricSmoothing, BadMetricNamesTheVertex) {
   const Mesh2 mesh = test::square_mesh(4);

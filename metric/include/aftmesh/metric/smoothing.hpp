@@ -56,6 +56,18 @@ enum class SmoothingLinearSolver {
   sparse_normal_cholesky_eigen,  // Ceres SPARSE_NORMAL_CHOLESKY, Eigen's sparse Cholesky
 };
 
+// The smoothness term.
+//  - edge_differences: sum over edges of ||L_p - L_q||_F^2 / l_pq^2 (above). Pulls towards a
+//    constant field: a field linear in log space is kept inside, but boundary vertices (whose
+//    edges all point inwards) move, by about 0.16 in ||log M||_F for w_smooth = 1 on the
+//    linear field of smoothing_test, decaying over a few metric lengths inwards.
+//  - second_differences: sum over vertices of ||L_i - sum_j lambda_ij L_j||_F^2 / l_i^4,
+//    lambda_ij the minimum-norm affine weights of i's neighbours j that reproduce x_i
+//    (sum_j lambda_ij = 1, sum_j lambda_ij x_j = x_i) and l_i the mean metric length of its
+//    edges: zero for any field linear in log space, boundaries included (a discrete
+//    thin-plate energy). A wider stencil: J^T J couples vertices two edges apart.
+enum class Smoothness { edge_differences, second_differences };
+
 struct MetricSmoothingOptions {
   double fit_weight = 1.0;
   bool volume_weighted_fit = false;
@@ -64,6 +76,7 @@ struct MetricSmoothingOptions {
   // beyond, s = w_fit omega_i ||L_i - log M_i^raw||_F^2. 0: plain least squares.
   double huber_scale = 0.5;
   double smooth_weight = 1.0;
+  Smoothness smoothness = Smoothness::edge_differences;
   double gradation_weight = 10.0;
   double gradation = 1.5;  // beta > 1: the largest size ratio per unit metric length
   int max_iterations = 50;
