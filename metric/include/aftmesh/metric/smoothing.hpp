@@ -30,8 +30,15 @@
 //    of gradation (Borouchaki et al. 1998, Alauzet 2010), applied to the log-sizes directly.
 //    The size ratio per metric length was chosen over the Frobenius distance against
 //    2 ln(1 + l ln beta) because it is what gradation limits (the change of size along the
-//    edge) and leaves the metric free to rotate or stretch across the edge; it is linear in
-//    L, so the penalty is a smooth (C1) hinge.
+//    edge) and leaves the metric free to rotate or stretch across the edge; the change is
+//    linear in L and the length smooth, so the penalty is a C1 hinge that Gauss-Newton handles.
+//    A soft penalty leaves violations of order 1/w_grad; the Huber misfit lets spikes go, so
+//    the defaults leave none on the fields of smoothing_test and the benchmark.
+//  - The smoothness term can instead be second differences (Smoothness below), which keep a
+//    field linear in log space exactly, boundaries included.
+//
+// The solve starts from L = log M^raw. Defaults: w_fit = 1, w_smooth = 1, w_grad = 10,
+// beta = 1.5, Huber scale 0.5 (about a 20% size change), CGNR, 1 thread.
 //
 // count_gradation_violations applies the same rule with exact sizes along the edge,
 // h_x(u) = (u^T M_x u)^-1/2, and is how tests and the benchmark measure the result.
