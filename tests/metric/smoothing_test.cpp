@@ -131,6 +131,67 @@ TEST(MetricSmoothing, SecondDifferencesKeepALinearInLogField) {
   EXPECT_LT(after, 0.1 * before);
 }
 
+// The gradation penalty on its own (plain least squares, no smoothness): each spike is pulled
+// towards its neighbours until its edges grade within beta, up to the penalty's softness. (With
+// w_grad = 1e4 the hinge is too stiff: Levenberg-Marquardt stops at 50 iterations unconverged.)
+TEST(MetricSmoothing, GradationPenaltyAloneLimitsTheSizeRatio) {
+  const int n = 30;
+  const Mesh2 mesh = test::square_mesh(n);
+  const auto raw = noisy_field(mesh, n, 2);
+  const auto edges = mesh_edges(mesh);
+  MetricSmoothingOptions o;
+  o.huber_scale = 0;
+  o.smooth_weight = 0;
+  o.gradation_weight = 100;
+  o.max_iterations = 100;
+  const auto r = smooth_metric_field(mesh, raw, o);
+  const std::size_t before = count_gradation_violations(mesh, edges, raw, 1.5);
+  EXPECT_GE(before, 6u);
+  // The penalty is soft: edges are left just above the limit (measured: 23 above 1.5, 5 above
+  // 1.55), none above 1.6 (the spikes' edges were above 3).
+  EXPECT_LT(count_gradation_violations(mesh, edges, r.metrics, 1.5), before);
+  EXPECT_EQ(count_gradation_violations(mesh, edges, r.metrics, 1.6), 0u);
+  EXPECT_GE(count_gradation_violations(mesh, edges, raw, 3.0), 6u);
+  EXPECT_EQ(r.report.termination, "CONVERGENCE");
+  EXPECT_LT(r.report.final.gradation, 1e-2 * r.report.initial.gradation);
+  // Without the penalty nothing moves.
+  o.gradation_weight = 0;
+  const auto same = smooth_metric_field(mesh, raw, o);
+  EXPECT_EQ(count_gradation_violations(mesh, edges, same.metrics, 1.5), before);
+}
+
+// Mesh independence of the edge smoothness (smoothing.hpp): a fixed field with a sharp bump,
+// smoothed on meshes of 24^2 and 48^2 squares, gives nearly the same field at the common
+// vertices, though the coarse mesh has a quarter of the terms.
+TEST(MetricSmoothing, SmoothingDoesNotDependOnTheMesh) {
+  auto field = [](const Vector<2>& x) {
+    const double bump = std::exp(-(x - Vector<2>(0.5, 0.5)).squaredNorm() / (2 * 0.03 * 0.03));
+    return metric2(0.3, 0.04 * std::exp(-1.0 * bump), 0.06 * std::exp(-1.0 * bump));
+  };
+  auto solve = [&](int n) {
+    const Mesh2 mesh = test::square_mesh(n);
+    std::vector<Matrix<2>> raw(mesh.num_verts());
+    for (Id v = 0; v < mesh.num_verts(); ++v) raw[v] = field(mesh.point(v));
+    MetricSmoothingOptions o;
+    o.huber_scale = 0;
+    o.gradation_weight = 0;
+    return smooth_metric_field(mesh, raw, o).metrics;
+  };
+  const auto coarse = solve(24), fine = solve(48);
+  double change = 0, difference = 0;
+  for (int j = 0; j <= 24; ++j)
+    for (int i = 0; i <= 24; ++i) {
+      const Matrix<2> lc = log_spd<2>(coarse[j * 25 + i]);
+      const Matrix<2> lf = log_spd<2>(fine[2 * j * 49 + 2 * i]);
+      const Vector<2> x(i / 24.0, j / 24.0);
+      change = std::max(change, (lc - log_spd<2>(field(x))).norm());
+      difference = std::max(difference, (lc - lf).norm());
+    }
+  // Measured: the bump's log-metric moves by up to 1.83, the two meshes differ by 0.08.
+  EXPECT_GT(change, 1.0);  // the bump is smoothed
+  EXPECT_LT(difference, 0.1 * change);
+}
+
 class NoisyField : public testing::TestWithParam<Smoothness> {};
 
 TEST_P(NoisyField, GradesBetter) {
