@@ -191,6 +191,12 @@ MetricSmoothingResult<Dim> smooth_metric_field(const SimplexMesh<Dim>& mesh,
     const std::string problem = metric_problem<Dim>(raw[i]);
     if (!problem.empty()) throw InputError("", "vertex " + std::to_string(i), problem);
   }
+  MetricSmoothingResult<Dim> result;
+  if (n == 0) {
+    result.report.termination = "CONVERGENCE";
+    result.report.usable = true;
+    return result;
+  }
   const auto edges = mesh_edges(mesh);
 
   // Unknowns: the packed log-metrics, starting from the raw ones.
@@ -338,7 +344,6 @@ MetricSmoothingResult<Dim> smooth_metric_field(const SimplexMesh<Dim>& mesh,
     return c;
   };
 
-  MetricSmoothingResult<Dim> result;
   result.report.edges = edges.size();
   result.report.initial = cost();
 

@@ -236,6 +236,36 @@ INSTANTIATE_TEST_SUITE_P(MetricSmoothing, NoisyField,
                          testing::Values(Smoothness::edge_differences,
                                          Smoothness::second_differences));
 
+// Lumped-volume weights on a graded mesh (x -> x^2 packs vertices at x = 0): zero smoothing
+// still returns the raw field, and the smoothed field is SPD and grades better.
+TEST(MetricSmoothing, VolumeWeightedFit) {
+  const int n = 20;
+  Mesh2 mesh = test::square_mesh(n);
+  for (Id v = 0; v < mesh.num_verts(); ++v) mesh.point(v)[0] = std::pow(mesh.point(v)[0], 2);
+  const auto raw = noisy_field(mesh, n, 6);
+  MetricSmoothingOptions o;
+  o.volume_weighted_fit = true;
+  o.smooth_weight = o.gradation_weight = 0;
+  const auto same = smooth_metric_field(mesh, raw, o);
+  for (std::size_t i = 0; i < raw.size(); ++i)
+    EXPECT_LE((same.metrics[i] - raw[i]).norm(), 1e-8 * raw[i].norm()) << "vertex " << i;
+  o = {};
+  o.volume_weighted_fit = true;
+  const auto r = smooth_metric_field(mesh, raw, o);
+  const auto edges = mesh_edges(mesh);
+  for (const auto& m : r.metrics) ASSERT_TRUE(spd<2>(m));
+  EXPECT_LT(count_gradation_violations(mesh, edges, r.metrics, 1.5),
+            count_gradation_violations(mesh, edges, raw, 1.5));
+  EXPECT_LT(count_refinement_spots(mesh, edges, r.metrics, 0.01),
+            count_refinement_spots(mesh, edges, raw, 0.01));
+}
+
+TEST(MetricSmoothing, EmptyMesh) {
+  const auto r = smooth_metric_field(Mesh2{}, {});
+  EXPECT_TRUE(r.metrics.empty());
+  EXPECT_TRUE(r.report.usable);
+}
+
 TEST(MetricSmoothing, Deterministic) {
   const int n = 12;
   const Mesh2 mesh = test::square_mesh(n);
