@@ -379,8 +379,10 @@ MetricSmoothingResult<Dim> smooth_metric_field(const SimplexMesh<Dim>& mesh,
   result.report.usable = summary.IsSolutionUsable();
 
   result.metrics.resize(n);
-  for (Id i = 0; i < n; ++i)
+  for (Id i = 0; i < n; ++i) {
     result.metrics[i] = exp_symmetric<Dim>(unpack_symmetric<Dim>(x.data() + std::size_t(i) * K));
+    if (!result.metrics[i].allFinite()) result.report.usable = false;
+  }
   return result;
 }
 

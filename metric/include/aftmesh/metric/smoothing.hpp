@@ -55,8 +55,8 @@ namespace aftmesh {
 
 // The linear solver of each Levenberg-Marquardt step. CGNR is the default: J^T J is the
 // identity (misfit) plus a graph Laplacian, well conditioned, and conjugate gradients with a
-// Jacobi preconditioner beat the sparse factorizations by 4x at 10^5 vertices (2D;
-// bench/metric_smoothing_bench), where the Cholesky factor's fill grows as n log n.
+// Jacobi preconditioner beat the sparse factorizations at 10^5 vertices in 2D (CHOLMOD 3.5x,
+// Eigen 15x slower: bench/README.md), whose factors fill in as n log n.
 enum class SmoothingLinearSolver {
   cgnr,                          // Ceres CGNR, Jacobi preconditioner
   sparse_normal_cholesky,        // Ceres SPARSE_NORMAL_CHOLESKY, SuiteSparse CHOLMOD
@@ -108,7 +108,7 @@ struct MetricSmoothingReport {
   std::string termination;   // Ceres' termination type, e.g. "CONVERGENCE"
   std::string message;       // Ceres' message
   std::string ceres_report;  // Ceres' Summary::FullReport(): sizes and time per phase
-  bool usable = false;       // Ceres' IsSolutionUsable()
+  bool usable = false;       // Ceres' IsSolutionUsable() and every metric finite
   std::size_t edges = 0;
 };
 
