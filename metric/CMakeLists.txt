@@ -4,4 +4,5 @@
 aftmesh_add_module(metric
   SOURCES src/mesh_parameters.cpp src/interpolation.cpp src/sources.cpp
     src/background_mesh.cpp src/size_field.cpp src/mesh_control.cpp
+    src/error_metric.cpp src/gradation.cpp
   PUBLIC_DEPS aftmesh::core Eigen3::Eigen nlohmann_json::nlohmann_json)
