@@ -16,6 +16,7 @@ aftmesh_add_test(core_tests core
 aftmesh_add_test(metric_tests metric metric/mesh_parameters_test.cpp
   metric/interpolation_test.cpp metric/sources_test.cpp metric/background_mesh_test.cpp
   metric/mesh_control_test.cpp)
+target_sources(metric_tests PRIVATE metric/error_metric_test.cpp metric/gradation_test.cpp)
 aftmesh_add_test(remesh_tests remesh remesh/quality_test.cpp remesh/aft2d_test.cpp)
 target_compile_definitions(remesh_tests PRIVATE AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
 target_sources(remesh_tests PRIVATE remesh/fuzz_regressions_test.cpp)

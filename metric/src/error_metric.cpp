@@ -214,22 +214,45 @@ LpMetric<Dim> lp_metric_of(const SimplexMesh<Dim>& mesh,
                          : std::pow(o.complexity / unscaled, 2 / d);
   stats.complexity_before_bounds = std::pow(c, d / 2) * unscaled;
   if (o.complexity > 0 && o.renormalize_after_bounds) {
-    // Solve log C_b(c) = log N by secant steps in log c (C_b grows like c^(d/2) at most).
-    const double target = std::log(o.complexity);
-    double x0 = std::log(c),
-           f0 = std::log(bounded_complexity<Dim>(volume, total, c, lo, hi, inv_aspect2));
-    double slope = d / 2;
-    for (int pass = 0; pass < 50 && std::abs(f0 - target) > 1e-9; ++pass) {
-      const double x1 = x0 + (target - f0) / slope;
-      if (std::abs(x1) > 700) break;
-      const double f1 =
-          std::log(bounded_complexity<Dim>(volume, total, std::exp(x1), lo, hi, inv_aspect2));
-      ++stats.renormalization_passes;
-      if (x1 != x0) slope = std::clamp((f1 - f0) / (x1 - x0), 1e-3 * d / 2, d / 2);
-      x0 = x1;
-      f0 = f1;
+    // Solve log C_b(c) = log N for x = log c: C_b is nondecreasing in c, from all sizes h_max
+    // (c <= lo / max mu) to all h_min (c >= hi / min mu). Secant steps kept inside the
+    // bracket, bisection where they leave it.
+    double mu_min = infinity, mu_max = 0;
+    for (const Vector<Dim>& mu : total.values) {
+      mu_min = std::min(mu_min, mu.minCoeff());
+      mu_max = std::max(mu_max, mu.maxCoeff());
     }
-    c = std::exp(x0);
+    const double target = std::log(o.complexity);
+    auto f = [&](double x) {
+      ++stats.renormalization_passes;
+      return std::log(bounded_complexity<Dim>(volume, total, std::exp(x), lo, hi, inv_aspect2));
+    };
+    double lower = std::log(lo / mu_max), upper = std::log(hi / std::max(mu_min, 1e-300 * mu_max));
+    const double f_lower = f(lower), f_upper = f(upper);
+    double x = std::log(c);
+    if (target <= f_lower) {
+      x = lower;  // N is below the complexity of h_max everywhere
+    } else if (target >= f_upper) {
+      x = upper;  // N is above the complexity of h_min everywhere
+    } else {
+      x = std::clamp(x, lower, upper);
+      double fx = f(x), slope = d / 2, width = upper - lower;
+      for (int pass = 0; pass < 100 && std::abs(fx - target) > 1e-12; ++pass) {
+        (fx < target ? lower : upper) = x;
+        double next = x + (target - fx) / slope;
+        bool bisect = !(next > lower && next < upper);
+        if (pass % 4 == 3) {  // secant steps that do not halve the bracket: bisect
+          bisect = bisect || upper - lower > 0.5 * width;
+          width = upper - lower;
+        }
+        if (bisect) next = 0.5 * (lower + upper);
+        const double f_next = f(next);
+        if (next != x) slope = std::max((f_next - fx) / (next - x), 1e-6);
+        x = next;
+        fx = f_next;
+      }
+    }
+    c = std::exp(x);
   }
   stats.scale = single ? c * weight : c;
   for (std::size_t v = 0; v < n; ++v)
