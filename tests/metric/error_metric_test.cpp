@@ -106,8 +106,8 @@ TEST(LpMetric, ConstantHessianGivesUniformMetricWithAnalyticSizes3D) {
   const Matrix<3> h = Vector<3>(4, 1, 0.25).asDiagonal();
   const double n = 5000;
   for (double p : {1.0, 2.0, inf}) {
-    const LpMetric<3> res = lp_metric<3>(mesh, std::vector<Matrix<3>>(mesh.num_verts(), h),
-                                         loose(n, p));
+    const LpMetric<3> res =
+        lp_metric<3>(mesh, std::vector<Matrix<3>>(mesh.num_verts(), h), loose(n, p));
     for (const Matrix<3>& m : res.metric)
       EXPECT_LT((m - std::pow(n, 2.0 / 3) * h).norm(), 1e-9 * m.norm());
     EXPECT_NEAR(complexity(mesh, res.metric), n, 1e-9 * n);
@@ -127,7 +127,8 @@ void check_complexity_and_density(const SimplexMesh<Dim>& mesh) {
     EXPECT_EQ(res.stats.h_min_hits + res.stats.h_max_hits + res.stats.aspect_hits, 0u);
     EXPECT_EQ(res.stats.floored_eigenvalues, 0u);  // the Hessian has no zero eigenvalue here
     const double b = std::isinf(p) ? 0.5 : p / (2 * p + Dim);
-    const double det0 = std::abs(hs[0].determinant()), dens0 = std::sqrt(res.metric[0].determinant());
+    const double det0 = std::abs(hs[0].determinant()),
+                 dens0 = std::sqrt(res.metric[0].determinant());
     for (Id v = 1; v < mesh.num_verts(); ++v) {
       const double ratio = std::sqrt(res.metric[v].determinant()) / dens0;
       EXPECT_NEAR(ratio, std::pow(std::abs(hs[v].determinant()) / det0, b), 1e-8 * ratio);
@@ -251,7 +252,8 @@ void check_error_target(const SimplexMesh<Dim>& mesh) {
     double norm = 0;
     for (Id v = 0; v < mesh.num_verts(); ++v) {
       const Matrix<Dim> m_inv = res.metric[v].inverse();
-      const double e = interpolation_error_constant<Dim>() * (m_inv * abs_matrix<Dim>(hs[v])).trace();
+      const double e =
+          interpolation_error_constant<Dim>() * (m_inv * abs_matrix<Dim>(hs[v])).trace();
       if (std::isinf(p)) {
         EXPECT_NEAR(e, o.error, 1e-9 * o.error);
       } else {
@@ -284,7 +286,7 @@ TEST(LpMetric, SeveralFieldsIntersectRangeNormalizedMetrics) {
     f1[v] = front_value(x);
     h1[v] = front_hessian(x);
     f2[v] = 300 * (x[0] * x[0] * x[0] + x[1] * x[1]);  // range 600
-    h2[v] << 1800 * x[0] + 30, 0, 0, 600;  // f2's Hessian, +30 to stay definite
+    h2[v] << 1800 * x[0] + 30, 0, 0, 600;              // f2's Hessian, +30 to stay definite
   }
   const std::vector<FieldHessian<2>> fields = {{f1, h1}, {f2, h2}, {f3, h3}};
   for (double p : {1.0, 2.0, inf}) {

@@ -56,8 +56,7 @@ TEST(MeshEdges, SortedUniqueAndComplete) {
   for (Id c = 0; c < cube.num_cells(); ++c) {
     const auto t = cube.cell(c);
     for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j)
-        expected.insert({std::min(t[i], t[j]), std::max(t[i], t[j])});
+      for (int j = i + 1; j < 4; ++j) expected.insert({std::min(t[i], t[j]), std::max(t[i], t[j])});
   }
   const std::vector<std::array<Id, 2>> all(expected.begin(), expected.end());
   EXPECT_EQ(all, e3);
@@ -229,8 +228,9 @@ TEST(Gradation, BadInputsAreClearErrors) {
   GradationOptions o;
   o.beta = 0.9;
   EXPECT_NE(input_error([&] { grade_metric<2>(mesh, metric, o); }).find("beta"), std::string::npos);
-  EXPECT_NE(input_error([&] { count_gradation_violations<2>(mesh, metric, 0.5, 1e-3); }).find("beta"),
-            std::string::npos);
+  EXPECT_NE(
+      input_error([&] { count_gradation_violations<2>(mesh, metric, 0.5, 1e-3); }).find("beta"),
+      std::string::npos);
   o.beta = 1.5;
   o.max_passes = 0;
   EXPECT_NE(input_error([&] { grade_metric<2>(mesh, metric, o); }).find("max_passes"),
