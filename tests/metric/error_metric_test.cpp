@@ -164,8 +164,12 @@ TEST(LpMetric, TanhFrontAlignsWithNormalAndKeepsComplexityAfterBounds) {
   for (double p : {1.0, 2.0, inf}) {
     o.p = p;
     const LpMetric<2> res = lp_metric<2>(mesh, hs, o);
-    EXPECT_NEAR(res.stats.complexity / o.complexity, 1.0, 0.05) << "p " << p;
-    EXPECT_GT(res.stats.h_max_hits + res.stats.aspect_hits, 0u);
+    EXPECT_NEAR(res.stats.complexity / o.complexity, 1.0, 1e-6) << "p " << p;
+    EXPECT_NEAR(complexity(mesh, res.metric) / o.complexity, 1.0, 1e-6);
+    EXPECT_GT(res.stats.h_min_hits, 0u);
+    EXPECT_GT(res.stats.h_max_hits, 0u);
+    EXPECT_GT(res.stats.aspect_hits, 0u);
+    EXPECT_GT(res.stats.renormalization_passes, 0);
     double worst = 0;
     int near = 0;
     for (Id v = 0; v < mesh.num_verts(); ++v) {
