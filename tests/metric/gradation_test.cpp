@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 #include <aftmesh/core/error.hpp>
+#include <aftmesh/metric/error_metric.hpp>
 #include <aftmesh/metric/gradation.hpp>
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <set>
 
@@ -152,6 +154,66 @@ TEST(Gradation, UniformAnisotropicMetricIsUnchanged) {
   EXPECT_TRUE(stats.converged);
   EXPECT_EQ(stats.corrections, 0u);
   EXPECT_EQ(metric, uniform);
+}
+
+TEST(Gradation, UniformAnisotropicMetricIsUnchanged3D) {
+  const Mesh3 mesh = test::cube_mesh(5);
+  MeshParameters<3> p;
+  const Eigen::HouseholderQR<Matrix<3>> qr(Matrix<3>{{1, 2, 0}, {0, 1, 3}, {2, 0, 1}});
+  p.directions = qr.householderQ();
+  p.spacings << 0.001, 0.05, 0.3;
+  const std::vector<Matrix<3>> uniform(mesh.num_verts(), metric_tensor(p));
+  std::vector<Matrix<3>> metric = uniform;
+  const GradationStats stats = grade_metric<3>(mesh, metric, GradationOptions{});
+  EXPECT_EQ(stats.corrections, 0u);
+  EXPECT_EQ(metric, uniform);
+}
+
+// The Lp metric of a sharp front, graded: near the front the metric stays stretched along
+// the front normal (the anisotropy the solution has is kept). Where the front curves most the
+// Lp metric is only 2-3:1, and neighbours may turn it.
+TEST(Gradation, KeepsTheAnisotropyOfAFrontMetric) {
+  constexpr double pi = std::numbers::pi;
+  const Mesh2 mesh = test::square_mesh(80);
+  std::vector<Matrix<2>> hs(mesh.num_verts());
+  std::vector<double> t(mesh.num_verts());
+  for (Id v = 0; v < mesh.num_verts(); ++v) {
+    const Vector<2> x = mesh.point(v);
+    const Vector<2> g(-0.5 * pi * std::cos(2 * pi * x[0]), 1.0);
+    t[v] = std::tanh(50 * (x[1] - 0.5 - 0.25 * std::sin(2 * pi * x[0])));
+    Matrix<2> phi_xx = Matrix<2>::Zero();
+    phi_xx(0, 0) = pi * pi * std::sin(2 * pi * x[0]);
+    hs[v] = -5000 * t[v] * (1 - t[v] * t[v]) * g * g.transpose() + 50 * (1 - t[v] * t[v]) * phi_xx;
+  }
+  LpMetricOptions lp;
+  lp.complexity = 3000;
+  lp.h_min = 1e-3;
+  lp.h_max = 0.2;
+  lp.max_aspect = 30;
+  std::vector<Matrix<2>> metric = lp_metric<2>(mesh, hs, lp).metric;
+  const std::vector<Matrix<2>> before = metric;
+  GradationOptions o;
+  o.beta = 1.5;
+  EXPECT_TRUE(grade_metric<2>(mesh, metric, o).converged);
+  EXPECT_EQ(count_gradation_violations<2>(mesh, metric, o.beta, 1e-5), 0u);
+  int near = 0;
+  double sum_before = 0, sum_after = 0;
+  for (Id v = 0; v < mesh.num_verts(); ++v) {
+    if (std::abs(t[v]) < 0.3 || std::abs(t[v]) > 0.95) continue;
+    ++near;
+    const MeshParameters<2> a = parameters_from_metric<2>(before[v]);
+    const MeshParameters<2> b = parameters_from_metric<2>(metric[v]);
+    const double aspect_a = a.spacings[1] / a.spacings[0], aspect_b = b.spacings[1] / b.spacings[0];
+    EXPECT_GT(aspect_b, 0.5 * aspect_a) << "vertex " << v;
+    sum_before += aspect_a;
+    sum_after += aspect_b;
+    if (aspect_a > 3) {  // a clear direction to keep
+      EXPECT_GT(std::abs(a.directions.col(0).dot(b.directions.col(0))), std::cos(10 * pi / 180));
+    }
+  }
+  EXPECT_GT(near, 100);
+  EXPECT_GT(sum_after, 0.8 * sum_before);
+  EXPECT_GT(sum_after / near, 5.0);
 }
 
 // An anisotropic layer (h_y = 0.002, h_x = 0.1 on |y - 0.5| < 0.02, isotropic 0.1 elsewhere):
