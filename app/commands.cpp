@@ -6,7 +6,6 @@
 #include <aftmesh/remesh/domain2d.hpp>
 #include <aftmesh/remesh/improve2d.hpp>
 #include <aftmesh/remesh/quality.hpp>
-#include <aftmesh/solver_io/atomic_file.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
 
 #include <algorithm>
@@ -14,7 +13,6 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -23,6 +21,7 @@
 #include <vector>
 
 #include "histogram.hpp"
+#include "json_output.hpp"
 #include "plot.hpp"
 #include "progress.hpp"
 
@@ -93,22 +92,6 @@ std::shared_ptr<const SizeField<Dim>> metric_from_json(const nlohmann::json& spe
     }
   }
   return size_field_from_json<Dim>(spec, path);
-}
-
-// `--json FILE`: written through an AtomicFile; "-" is stdout.
-void write_json(const std::string& path, const nlohmann::json& j) {
-  if (path == "-") {
-    std::printf("%s\n", j.dump(2).c_str());
-    return;
-  }
-  AtomicFile file(path);
-  {
-    std::ofstream out(file.temp_path());
-    out << j.dump(2) << '\n';
-    out.close();
-    if (!out) throw WorkError(path + ": cannot write the file");
-  }
-  file.commit();
 }
 
 }  // namespace

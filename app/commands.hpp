@@ -14,5 +14,6 @@ void add_mesh_command(CLI::App& app, Run& run);
 void add_quality_command(CLI::App& app, Run& run);
 void add_plot_command(CLI::App& app, Run& run);
 void add_convert_command(CLI::App& app, Run& run);  // convert.cpp
+void add_inspect_command(CLI::App& app, Run& run);  // inspect.cpp
 
 }  // namespace aftmesh::cli

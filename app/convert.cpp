@@ -11,9 +11,8 @@
 #include "progress.hpp"
 
 namespace aftmesh::cli {
-namespace {
 
-const char* kind_name(FieldKind k) {
+const char* field_kind_name(FieldKind k) {
   switch (k) {
     case FieldKind::scalar:
       return "scalar";
@@ -25,6 +24,8 @@ const char* kind_name(FieldKind k) {
       return "other";
   }
 }
+
+namespace {
 
 template <int Dim>
 std::vector<std::string> keep(SimplexMesh<Dim>& mesh, const FormatAbilities& a) {
@@ -48,7 +49,7 @@ std::vector<std::string> keep(SimplexMesh<Dim>& mesh, const FormatAbilities& a) 
       const bool ok = held && (!a.holds || a.holds(f, Dim));
       if (!ok)
         lines.push_back(format + " cannot hold " + where + " field '" + f.name + "' (" +
-                        kind_name(f.kind) + ", " + std::to_string(f.components) +
+                        field_kind_name(f.kind) + ", " + std::to_string(f.components) +
                         (f.components == 1 ? " component" : " components") + "): dropped");
       kept_fields = kept_fields || ok;
       return !ok;

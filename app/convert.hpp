@@ -14,4 +14,7 @@ namespace aftmesh::cli {
 // (prefixed "note: "). Throws InputError if the format cannot be written.
 std::vector<std::string> keep_what_format_holds(AnyMesh& mesh, const std::string& path);
 
+// "scalar", "vector", "symmetric tensor" or "other", as messages name the kinds.
+const char* field_kind_name(FieldKind kind);
+
 }  // namespace aftmesh::cli

@@ -1,6 +1,7 @@
 #include "plot.hpp"
 
 #include "canvas.hpp"
+#include "colour.hpp"
 
 #include <cairo.h>
 #include <aftmesh/core/error.hpp>
@@ -17,25 +18,6 @@
 
 namespace aftmesh::cli {
 namespace {
-
-struct Rgb {
-  double r, g, b;
-};
-
-// A perceptually ordered map for quality in [0, 1] (stops taken from matplotlib's viridis).
-Rgb quality_colour(double q) {
-  static constexpr Rgb stops[] = {{0.267, 0.005, 0.329},
-                                  {0.230, 0.322, 0.546},
-                                  {0.128, 0.567, 0.551},
-                                  {0.369, 0.789, 0.383},
-                                  {0.993, 0.906, 0.144}};
-  const double t = std::clamp(q, 0.0, 1.0) * 4;
-  const int i = std::min(3, static_cast<int>(t));
-  const double f = t - i;
-  return {stops[i].r + f * (stops[i + 1].r - stops[i].r),
-          stops[i].g + f * (stops[i + 1].g - stops[i].g),
-          stops[i].b + f * (stops[i + 1].b - stops[i].b)};
-}
 
 Rgb marker_colour(int marker) {
   static constexpr Rgb palette[] = {
@@ -55,7 +37,7 @@ void draw_title(cairo_t* cr, const std::string& title, double x, double y) {
 
 void draw_colour_bar(cairo_t* cr, double x, double y, double w, double h) {
   for (int i = 0; i < 100; ++i) {
-    const Rgb c = quality_colour(i / 99.0);
+    const Rgb c = viridis(i / 99.0);
     cairo_set_source_rgb(cr, c.r, c.g, c.b);
     cairo_rectangle(cr, x + w * i / 100.0, y, w / 100.0 + 0.5, h);
     cairo_fill(cr);
@@ -123,7 +105,7 @@ void plot_mesh<2>(const SimplexMesh<2>& mesh, const std::string& path, const Plo
     }
     cairo_close_path(cr);
     if (o.fill) {
-      const Rgb col = quality_colour(triangle_mean_ratio(
+      const Rgb col = viridis(triangle_mean_ratio(
           {mesh.point_data(cv[0]), mesh.point_data(cv[1]), mesh.point_data(cv[2])}));
       cairo_set_source_rgb(cr, col.r, col.g, col.b);
       if (o.edges && !dense) {

@@ -161,7 +161,7 @@ set_tests_properties(solver_io.cgnscheck PROPERTIES LABELS solver_io TIMEOUT 120
   SKIP_RETURN_CODE 77)
 
 add_executable(cli_tests app/cli_test.cpp app/cases_test.cpp)
-target_sources(cli_tests PRIVATE app/convert_test.cpp)
+target_sources(cli_tests PRIVATE app/convert_test.cpp app/inspect_test.cpp)
 target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE AFTMESH_EXECUTABLE="$<TARGET_FILE:aftmesh>"
   AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
