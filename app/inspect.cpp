@@ -429,8 +429,7 @@ void add_inspect_command(CLI::App& app, Run& run) {
                   "The size growth factor per unit metric length the gradation is checked "
                   "against")
       ->type_name("B")
-      ->default_val(1.5)
-      ->check(CLI::Range(1.0, std::numeric_limits<double>::max()));
+      ->default_val(1.5);
   cmd->add_option("--vtu", o->vtu,
                   "Write the mesh with the fields metric, spacings, aspect_ratio and "
                   "direction_1.. (unit, smallest spacing first) for ParaView")
@@ -443,6 +442,8 @@ void add_inspect_command(CLI::App& app, Run& run) {
       "1 + l ln B per metric length l, is below the other end's (Alauzet 2010).");
   cmd->callback([o, &run] {
     run = [o] {
+      if (!(o->beta >= 1))
+        throw InputError("--gradation", "", "the growth factor B must be >= 1, not " + g(o->beta));
       if (!o->picture.empty()) picture_format(o->picture);  // fail before the work
       if (!o->vtu.empty() && !abilities(o->vtu).write)
         throw InputError(o->vtu, "",

@@ -31,7 +31,7 @@ TEST(Cli, HelpAndVersionExitZero) {
   r = run("--version");
   EXPECT_EQ(r.code, 0);
   EXPECT_EQ(r.out.rfind("aftmesh ", 0), 0u) << r.out;
-  for (const char* command : {"mesh", "quality", "plot"}) {
+  for (const char* command : {"mesh", "quality", "plot", "inspect"}) {
     r = run(std::string(command) + " --help");
     EXPECT_EQ(r.code, 0) << command;
     EXPECT_NE(r.out.find("Usage: aftmesh " + std::string(command)), std::string::npos) << r.out;
