@@ -173,8 +173,11 @@ TEST(Inspect, AJumpInSizeViolatesTheGradation) {
     const double h = x < 0.45 ? 0.01 : 0.2;
     return Metric{1 / (h * h), 0, 1 / (h * h)};
   });
-  Result r = run("inspect " + mesh + " --json " + json);
+  Result r = run("inspect " + mesh + " --json " + json + " --png " + temp("jump.svg"));
   ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("edges violate it"), std::string::npos) << r.out;
+  for (const char* svg : {"jump.svg", "jump_aspect.svg"})
+    EXPECT_NE(slurp(temp(svg)).find("<svg"), std::string::npos) << svg;
   nlohmann::json j = read_json(json);
   const int violations = j["gradation"]["violations"];
   EXPECT_GT(violations, 0);
@@ -197,8 +200,10 @@ TEST(Inspect, AConstantMetricInTheCube) {
   const double a = 0.1, b = 0.2, c = 0.4;
   const std::string mesh = temp("cube.mesh"), json = temp("cube.json");
   write_cube(mesh, 3, {1 / (a * a), 0, 1 / (b * b), 0, 0, 1 / (c * c)});
-  Result r = run("inspect " + mesh + " --json " + json);
+  Result r = run("inspect " + mesh + " --json " + json + " --vtu " + temp("cube.vtu"));
   ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(temp("cube.vtu")).find("\"direction_3\" NumberOfComponents=\"3\""),
+            std::string::npos);
   EXPECT_NE(r.out.find("3D, 64 vertices, 162 tetrahedra"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("spacing d3"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("direction of the smallest"), std::string::npos) << r.out;  // 2D only
