@@ -228,11 +228,11 @@ nlohmann::json summarize(const SimplexMesh<Dim>& mesh, const VertexMetrics<Dim>&
       count_gradation_violations<Dim>(mesh, edges, m.metric, o.beta, 1e-6);
   EdgeGrowth worst;
   std::array<Id, 2> worst_edge{0, 0};
-  for (const auto& [a, b] : edges) {
-    const EdgeGrowth g = edge_growth(mesh, m, a, b);
-    if (g.per_unit_length > worst.per_unit_length) {
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const EdgeGrowth g = edge_growth(mesh, m, edges[e][0], edges[e][1]);
+    if (e == 0 || g.per_unit_length > worst.per_unit_length) {
       worst = g;
-      worst_edge = {a, b};
+      worst_edge = edges[e];
     }
   }
   nlohmann::json gradation = {

@@ -140,6 +140,9 @@ TEST(Inspect, ConstantAnisotropicMetricOnTheSquare) {
   EXPECT_EQ(gr["violations"], 0);
   EXPECT_EQ(gr["violation_fraction"], 0.0);
   expect_relative(gr["max_growth_per_unit_length"]["value"], 1, 1e-9, "growth");
+  // Every edge grows by 1: the first one is named, with its length in the metric.
+  EXPECT_EQ(gr["max_growth_per_unit_length"]["edge"], nlohmann::json({0, 1}));
+  expect_relative(gr["max_growth_per_unit_length"]["metric_length"], 0.125 / h1, 1e-12, "length");
   // Every vertex sits at both extremes.
   EXPECT_EQ(j["extremes"]["smallest_spacing"]["vertices_at"], 81);
   EXPECT_EQ(j["extremes"]["largest_spacing"]["vertices_at"], 81);
