@@ -151,15 +151,16 @@ void draw_picture(const Mesh2& mesh, const VertexMetrics<2>& m, const std::vecto
   }
 
   // Glyphs: in each cell of a grid of glyph_spacing pixels, the vertex nearest its centre.
-  const int nx = std::max(1, static_cast<int>(std::ceil(w / glyph_spacing)));
-  const int ny = std::max(1, static_cast<int>(std::ceil(h / glyph_spacing)));
+  const int nx = std::max(1, static_cast<int>(std::lround(w / glyph_spacing)));
+  const int ny = std::max(1, static_cast<int>(std::lround(h / glyph_spacing)));
+  const double sx = w / nx, sy = h / ny;  // the grid cells, about glyph_spacing square
   std::vector<Id> chosen(std::size_t(nx) * std::size_t(ny), no_id);
   std::vector<double> distance(chosen.size(), std::numeric_limits<double>::infinity());
   for (Id v = 0; v < mesh.num_verts(); ++v) {
     const Eigen::Vector2d p = to_page(v) - Eigen::Vector2d(margin, top);
-    const int i = std::clamp(static_cast<int>(p.x() / glyph_spacing), 0, nx - 1);
-    const int j = std::clamp(static_cast<int>(p.y() / glyph_spacing), 0, ny - 1);
-    const Eigen::Vector2d centre((i + 0.5) * glyph_spacing, (j + 0.5) * glyph_spacing);
+    const int i = std::clamp(static_cast<int>(p.x() / sx), 0, nx - 1);
+    const int j = std::clamp(static_cast<int>(p.y() / sy), 0, ny - 1);
+    const Eigen::Vector2d centre((i + 0.5) * sx, (j + 0.5) * sy);
     const double d = (p - centre).squaredNorm();
     const std::size_t k = std::size_t(j) * std::size_t(nx) + std::size_t(i);
     if (d < distance[k]) {
@@ -170,14 +171,14 @@ void draw_picture(const Mesh2& mesh, const VertexMetrics<2>& m, const std::vecto
   for (Id v : chosen) {
     if (v == no_id) continue;
     const Eigen::Vector2d p = to_page(v);
-    draw_glyph(cr, m.parameters[v], p.x(), p.y(), 0.45 * glyph_spacing);
+    draw_glyph(cr, m.parameters[v], p.x(), p.y(), 0.45 * std::min(sx, sy));
   }
 
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   text(cr, title, margin, margin + 4, 16);
   draw_colour_bar(cr, colours, label, margin, top + h + 20, std::min(420.0, w), 12);
   text(cr,
-       "ellipses: the unit ball of the metric at one vertex per " + number(glyph_spacing) +
+       "ellipses: the unit ball of the metric at one vertex per about " + number(glyph_spacing) +
            " px, axes along the directions in the ratio of the spacings (its size: the "
            "colour of the smallest spacing picture)",
        margin, top + h + 70, 11);
