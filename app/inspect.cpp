@@ -65,7 +65,7 @@ VertexMetrics<Dim> read_vertex_metrics(const SimplexMesh<Dim>& mesh, const std::
         values += s;
       }
       throw InputError(path, "vertex " + std::to_string(v),
-                       "the metric (" + values + ") is not a metric: " + problem);
+                       "the metric (" + values + ") cannot be used: " + problem);
     }
     out.parameters[v] = parameters_from_metric<Dim>(out.metric[v]);
   }
