@@ -81,8 +81,8 @@ int main(int argc, char** argv) {
   std::printf("%d iterations, %s (%s)\n", rep.iterations, rep.termination.c_str(),
               rep.message.c_str());
   std::printf("gradation violations (beta %g): raw %zu, fitted %zu\n", o.gradation,
-              count_gradation_violations(mesh, edges, raw, o.gradation),
-              count_gradation_violations(mesh, edges, r.metrics, o.gradation));
+              count_size_ratio_violations(mesh, edges, raw, o.gradation),
+              count_size_ratio_violations(mesh, edges, r.metrics, o.gradation));
   std::printf("refinement spots (1%%): raw %zu, fitted %zu\n",
               count_refinement_spots(mesh, edges, raw, 0.01),
               count_refinement_spots(mesh, edges, r.metrics, 0.01));

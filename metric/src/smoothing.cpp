@@ -162,21 +162,6 @@ void check_options(const MetricSmoothingOptions& o) {
 }  // namespace
 
 template <int Dim>
-std::vector<std::array<Id, 2>> mesh_edges(const SimplexMesh<Dim>& mesh) {
-  std::vector<std::array<Id, 2>> edges;
-  edges.reserve(std::size_t(mesh.num_cells()) * (Dim == 2 ? 3 : 6));
-  for (Id c = 0; c < mesh.num_cells(); ++c) {
-    const auto v = mesh.cell(c);
-    for (int a = 0; a <= Dim; ++a)
-      for (int b = a + 1; b <= Dim; ++b)
-        edges.push_back({std::min(v[a], v[b]), std::max(v[a], v[b])});
-  }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  return edges;
-}
-
-template <int Dim>
 MetricSmoothingResult<Dim> smooth_metric_field(const SimplexMesh<Dim>& mesh,
                                                const std::vector<Matrix<Dim>>& raw,
                                                const MetricSmoothingOptions& options) {
@@ -387,9 +372,9 @@ MetricSmoothingResult<Dim> smooth_metric_field(const SimplexMesh<Dim>& mesh,
 }
 
 template <int Dim>
-std::size_t count_gradation_violations(const SimplexMesh<Dim>& mesh,
-                                       const std::vector<std::array<Id, 2>>& edges,
-                                       const std::vector<Matrix<Dim>>& metrics, double beta) {
+std::size_t count_size_ratio_violations(const SimplexMesh<Dim>& mesh,
+                                        const std::vector<std::array<Id, 2>>& edges,
+                                        const std::vector<Matrix<Dim>>& metrics, double beta) {
   const double ln_beta = std::log(beta);
   std::size_t count = 0;
   for (const auto& [p, q] : edges) {
@@ -424,14 +409,12 @@ template MetricSmoothingResult<2> smooth_metric_field<2>(const SimplexMesh<2>&,
 template MetricSmoothingResult<3> smooth_metric_field<3>(const SimplexMesh<3>&,
                                                          const std::vector<Matrix<3>>&,
                                                          const MetricSmoothingOptions&);
-template std::vector<std::array<Id, 2>> mesh_edges<2>(const SimplexMesh<2>&);
-template std::vector<std::array<Id, 2>> mesh_edges<3>(const SimplexMesh<3>&);
-template std::size_t count_gradation_violations<2>(const SimplexMesh<2>&,
-                                                   const std::vector<std::array<Id, 2>>&,
-                                                   const std::vector<Matrix<2>>&, double);
-template std::size_t count_gradation_violations<3>(const SimplexMesh<3>&,
-                                                   const std::vector<std::array<Id, 2>>&,
-                                                   const std::vector<Matrix<3>>&, double);
+template std::size_t count_size_ratio_violations<2>(const SimplexMesh<2>&,
+                                                    const std::vector<std::array<Id, 2>>&,
+                                                    const std::vector<Matrix<2>>&, double);
+template std::size_t count_size_ratio_violations<3>(const SimplexMesh<3>&,
+                                                    const std::vector<std::array<Id, 2>>&,
+                                                    const std::vector<Matrix<3>>&, double);
 template std::size_t count_refinement_spots<2>(const SimplexMesh<2>&,
                                                const std::vector<std::array<Id, 2>>&,
                                                const std::vector<Matrix<2>>&, double);

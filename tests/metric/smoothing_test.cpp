@@ -90,7 +90,7 @@ TEST(MetricSmoothing, LinearInLogFieldIsReproduced) {
   const auto raw = linear_in_log_field(mesh, n);
   const auto r = smooth_metric_field(mesh, raw);
   const auto edges = mesh_edges(mesh);
-  EXPECT_EQ(count_gradation_violations(mesh, edges, raw, 1.5), 0u);
+  EXPECT_EQ(count_size_ratio_violations(mesh, edges, raw, 1.5), 0u);
   // The worst ||log M - log M_raw||_F by distance to the boundary, in mesh layers.
   std::vector<double> worst(n / 2 + 1, 0.0);
   for (Id v = 0; v < mesh.num_verts(); ++v) {
@@ -145,19 +145,19 @@ TEST(MetricSmoothing, GradationPenaltyAloneLimitsTheSizeRatio) {
   o.gradation_weight = 100;
   o.max_iterations = 100;
   const auto r = smooth_metric_field(mesh, raw, o);
-  const std::size_t before = count_gradation_violations(mesh, edges, raw, 1.5);
+  const std::size_t before = count_size_ratio_violations(mesh, edges, raw, 1.5);
   EXPECT_GE(before, 6u);
   // The penalty is soft: edges are left just above the limit (measured: 23 above 1.5, 5 above
   // 1.55), none above 1.6 (the spikes' edges were above 3).
-  EXPECT_LT(count_gradation_violations(mesh, edges, r.metrics, 1.5), before);
-  EXPECT_EQ(count_gradation_violations(mesh, edges, r.metrics, 1.6), 0u);
-  EXPECT_GE(count_gradation_violations(mesh, edges, raw, 3.0), 6u);
+  EXPECT_LT(count_size_ratio_violations(mesh, edges, r.metrics, 1.5), before);
+  EXPECT_EQ(count_size_ratio_violations(mesh, edges, r.metrics, 1.6), 0u);
+  EXPECT_GE(count_size_ratio_violations(mesh, edges, raw, 3.0), 6u);
   EXPECT_EQ(r.report.termination, "CONVERGENCE");
   EXPECT_LT(r.report.final.gradation, 1e-2 * r.report.initial.gradation);
   // Without the penalty nothing moves.
   o.gradation_weight = 0;
   const auto same = smooth_metric_field(mesh, raw, o);
-  EXPECT_EQ(count_gradation_violations(mesh, edges, same.metrics, 1.5), before);
+  EXPECT_EQ(count_size_ratio_violations(mesh, edges, same.metrics, 1.5), before);
 }
 
 // Mesh independence of the edge smoothness (smoothing.hpp): a fixed field with a sharp bump,
@@ -203,8 +203,8 @@ TEST_P(NoisyField, GradesBetter) {
   o.smoothness = GetParam();
   const auto r = smooth_metric_field(mesh, raw, o);
   const auto edges = mesh_edges(mesh);
-  const std::size_t raw_violations = count_gradation_violations(mesh, edges, raw, 1.5);
-  const std::size_t violations = count_gradation_violations(mesh, edges, r.metrics, 1.5);
+  const std::size_t raw_violations = count_size_ratio_violations(mesh, edges, raw, 1.5);
+  const std::size_t violations = count_size_ratio_violations(mesh, edges, r.metrics, 1.5);
   const std::size_t raw_spots = count_refinement_spots(mesh, edges, raw, 0.01);
   const std::size_t spots = count_refinement_spots(mesh, edges, r.metrics, 0.01);
   RecordProperty("violations",
@@ -254,8 +254,8 @@ TEST(MetricSmoothing, VolumeWeightedFit) {
   const auto r = smooth_metric_field(mesh, raw, o);
   const auto edges = mesh_edges(mesh);
   for (const auto& m : r.metrics) ASSERT_TRUE(spd<2>(m));
-  EXPECT_LT(count_gradation_violations(mesh, edges, r.metrics, 1.5),
-            count_gradation_violations(mesh, edges, raw, 1.5));
+  EXPECT_LT(count_size_ratio_violations(mesh, edges, r.metrics, 1.5),
+            count_size_ratio_violations(mesh, edges, raw, 1.5));
   EXPECT_LT(count_refinement_spots(mesh, edges, r.metrics, 0.01),
             count_refinement_spots(mesh, edges, raw, 0.01));
 }
@@ -315,8 +315,8 @@ TEST_P(ThreeDimensions, SpikesAndNoiseAreSmoothed) {
   const auto edges = mesh_edges(mesh);
   // Axis edges, one diagonal per square face, one per cube.
   EXPECT_EQ(edges.size(), std::size_t(3 * n * (n + 1) * (n + 1) + 3 * n * n * (n + 1) + n * n * n));
-  const std::size_t before = count_gradation_violations(mesh, edges, raw, 1.5);
-  const std::size_t after = count_gradation_violations(mesh, edges, r.metrics, 1.5);
+  const std::size_t before = count_size_ratio_violations(mesh, edges, raw, 1.5);
+  const std::size_t after = count_size_ratio_violations(mesh, edges, r.metrics, 1.5);
   EXPECT_GE(before, 3u);
   EXPECT_LE(after, before / 10);
   EXPECT_GE(count_refinement_spots(mesh, edges, raw, 0.01), 3u);

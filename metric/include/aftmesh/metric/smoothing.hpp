@@ -40,10 +40,11 @@
 // The solve starts from L = log M^raw. Defaults: w_fit = 1, w_smooth = 1, w_grad = 10,
 // beta = 1.5, Huber scale 0.5 (about a 20% size change), CGNR, 1 thread.
 //
-// count_gradation_violations applies the same rule with exact sizes along the edge,
+// count_size_ratio_violations applies the same rule with exact sizes along the edge,
 // h_x(u) = (u^T M_x u)^-1/2, and is how tests and the benchmark measure the result.
 #include <aftmesh/core/ids.hpp>
 #include <aftmesh/core/mesh.hpp>
+#include <aftmesh/metric/gradation.hpp>  // mesh_edges
 #include <aftmesh/metric/mesh_parameters.hpp>
 
 #include <array>
@@ -126,17 +127,15 @@ MetricSmoothingResult<Dim> smooth_metric_field(const SimplexMesh<Dim>& mesh,
                                                const std::vector<Matrix<Dim>>& raw,
                                                const MetricSmoothingOptions& options = {});
 
-// The mesh's edges, each (p, q) with p < q, sorted: #edges x 2.
-template <int Dim>
-std::vector<std::array<Id, 2>> mesh_edges(const SimplexMesh<Dim>& mesh);
-
-// Edges along which the size changes by more than a factor beta per unit metric length:
+// Edges along which the size changes by more than a factor beta per unit metric length (the
+// rule of the gradation penalty above; count_gradation_violations of gradation.hpp counts
+// against grade_metric's spanned metrics instead, in every direction):
 // |ln(h_p / h_q)| > l_pq ln beta (1 + 1e-9), with h_x = (u^T M_x u)^-1/2 the size along the
 // edge and l_pq = sqrt(l_p l_q), l_x = |e| / h_x.
 template <int Dim>
-std::size_t count_gradation_violations(const SimplexMesh<Dim>& mesh,
-                                       const std::vector<std::array<Id, 2>>& edges,
-                                       const std::vector<Matrix<Dim>>& metrics, double beta);
+std::size_t count_size_ratio_violations(const SimplexMesh<Dim>& mesh,
+                                        const std::vector<std::array<Id, 2>>& edges,
+                                        const std::vector<Matrix<Dim>>& metrics, double beta);
 
 // Spurious refinement spots: vertices whose size (det M)^(-1/(2 Dim)) is below
 // (1 - fraction) times the smallest size among their edge neighbours.
@@ -151,14 +150,12 @@ extern template MetricSmoothingResult<2> smooth_metric_field<2>(const SimplexMes
 extern template MetricSmoothingResult<3> smooth_metric_field<3>(const SimplexMesh<3>&,
                                                                 const std::vector<Matrix<3>>&,
                                                                 const MetricSmoothingOptions&);
-extern template std::vector<std::array<Id, 2>> mesh_edges<2>(const SimplexMesh<2>&);
-extern template std::vector<std::array<Id, 2>> mesh_edges<3>(const SimplexMesh<3>&);
-extern template std::size_t count_gradation_violations<2>(const SimplexMesh<2>&,
-                                                          const std::vector<std::array<Id, 2>>&,
-                                                          const std::vector<Matrix<2>>&, double);
-extern template std::size_t count_gradation_violations<3>(const SimplexMesh<3>&,
-                                                          const std::vector<std::array<Id, 2>>&,
-                                                          const std::vector<Matrix<3>>&, double);
+extern template std::size_t count_size_ratio_violations<2>(const SimplexMesh<2>&,
+                                                           const std::vector<std::array<Id, 2>>&,
+                                                           const std::vector<Matrix<2>>&, double);
+extern template std::size_t count_size_ratio_violations<3>(const SimplexMesh<3>&,
+                                                           const std::vector<std::array<Id, 2>>&,
+                                                           const std::vector<Matrix<3>>&, double);
 extern template std::size_t count_refinement_spots<2>(const SimplexMesh<2>&,
                                                       const std::vector<std::array<Id, 2>>&,
                                                       const std::vector<Matrix<2>>&, double);
