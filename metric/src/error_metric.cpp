@@ -45,7 +45,7 @@ Matrix<Dim> assemble(const Matrix<Dim>& r, const Vector<Dim>& mu) {
   return r * mu.asDiagonal() * r.transpose();
 }
 
-// M~_i = I^(1/p) det|H|^(-1/(2p+d)) |H| for one field (part II, eq. 4.4 without D), as a
+// M~_i = I^(1/p) det|H|^(-1/(2p+d)) |H| for one field (part II's optimal metric without D), as a
 // spectral decomposition. Returns I^(1/p), or 0 when the field has no curvature.
 template <int Dim>
 double field_metric(const std::vector<double>& volume, std::span<const Matrix<Dim>> hessians,

@@ -24,7 +24,7 @@ bool positive_definite(const Matrix<Dim>& d) {
   }
 }
 
-// Alauzet 2010, §3.1: the factor η² of M_p spanned along e = q - p.
+// Alauzet 2010, metric-space gradation: the factor η² of M_p spanned along e = q - p.
 template <int Dim>
 double spanning_factor(const Matrix<Dim>& m_p, const Vector<Dim>& e, double log_beta) {
   const double eta = 1 / (1 + metric_length<Dim>(m_p, e) * log_beta);

@@ -115,7 +115,7 @@ TEST(LpMetric, ConstantHessianGivesUniformMetricWithAnalyticSizes3D) {
 }
 
 // Before any bound is hit, ∫ √det M = N, and the density √det M follows det|H|^(p/(2p+d))
-// (part II, eq. 4.4) from vertex to vertex.
+// (part II's optimal metric) from vertex to vertex.
 template <int Dim>
 void check_complexity_and_density(const SimplexMesh<Dim>& mesh) {
   const std::vector<Matrix<Dim>> hs = sample<Dim>(mesh, smooth_hessian<Dim>);
@@ -240,6 +240,24 @@ TEST(LpMetric, BoundsAreHonouredExactlyAndCounted) {
   EXPECT_EQ(res.stats.h_min_hits, above);
   EXPECT_EQ(res.stats.aspect_hits, stretched);
   EXPECT_EQ(res.stats.renormalization_passes, 0);
+}
+
+// A complexity the bounds cannot give: h_min everywhere (N above Vol / h_min^d), or h_max
+// everywhere (N below Vol / h_max^d); stats.complexity says what was reached.
+TEST(LpMetric, UnreachableComplexityStopsAtTheBounds) {
+  const Mesh2 mesh = test::square_mesh(10);
+  const std::vector<Matrix<2>> hs = sample<2>(mesh, smooth_hessian<2>);
+  LpMetricOptions o;
+  o.h_min = 0.05;  // at most 400 vertices on the unit square
+  o.h_max = 0.5;   // at least 4
+  o.complexity = 1000;
+  LpMetric<2> res = lp_metric<2>(mesh, hs, o);
+  for (const Matrix<2>& m : res.metric) EXPECT_LT((m - 400 * Matrix<2>::Identity()).norm(), 1e-9);
+  EXPECT_NEAR(res.stats.complexity, 400, 1e-9);
+  o.complexity = 2;
+  res = lp_metric<2>(mesh, hs, o);
+  for (const Matrix<2>& m : res.metric) EXPECT_LT((m - 4 * Matrix<2>::Identity()).norm(), 1e-12);
+  EXPECT_NEAR(res.stats.complexity, 4, 1e-12);
 }
 
 // A target error ε: the continuous error model e = c_d tr(M^-1/2 |H| M^-1/2) has Lp norm ε

@@ -1,6 +1,6 @@
 #pragma once
 // Error-based metrics from per-vertex Hessians (#6): the multiscale Lp metric of Loseille &
-// Alauzet, "Continuous mesh framework part II" (SIAM J. Numer. Anal. 2011), §4:
+// Alauzet, "Continuous mesh framework part II" (SIAM J. Numer. Anal. 2011), its optimal metric:
 //
 //   M(x) = D · det|H(x)|^(-1/(2p+d)) |H(x)|,   |H| = R |Λ| R^T,
 //
@@ -9,10 +9,11 @@
 // simplex that is exact vertex lumping: ∫_K g = |K|/(d+1) Σ_{v∈K} g_v.
 //
 // Target, one of:
-//  - complexity N: D = N^(2/d) (∫ det|H|^(p/(2p+d)))^(-2/d), so that ∫ √det M = N (eq. 4.4);
+//  - complexity N: D = N^(2/d) (∫ det|H|^(p/(2p+d)))^(-2/d), so that ∫ √det M = N;
 //  - Lp error ε: D = (d c_d / ε) (∫ det|H|^(p/(2p+d)))^(1/p), with c_2 = 1/8, c_3 = 1/10 the
-//    constants of the local error model e(x) = c_d tr(M^-1/2 |H| M^-1/2) (part I). Then
+//    constants of the local error model e(x) = c_d tr(M^-1/2 |H| M^-1/2) (parts I and II). Then
 //    (∫ e^p)^(1/p) = ε; for p = ∞, M = (d c_d / ε) |H| and e(x) = ε at every vertex.
+// p = ∞ takes the limits of the exponents: M = D |H|, D = N^(2/d) (∫ √det|H|)^(-2/d) for N.
 //
 // Several fields: each field's Hessian is divided by its range (max - min), which makes ε a
 // relative error; field i gives M_i = (d c_d/ε) I_i^(1/p) det|H_i|^(-1/(2p+d)) |H_i| (I_i its
@@ -22,10 +23,13 @@
 // formula above.
 //
 // Before the power, the eigenvalues |λ| of each |H| are raised to a floor (a fraction of the
-// largest |λ| of that field over the mesh), so det|H| = 0 does not blow up. After the
-// scaling, the eigenvalues of M are bounded to [1/h_max², 1/h_min²], then the smaller ones
-// raised to λ_max / A² (aspect ratio A). With a complexity target the scaling constant is then
-// corrected so that the bounded metric still has complexity N (where the bounds allow it).
+// largest |λ| of that field over the mesh), so det|H| = 0 does not blow up; a field whose
+// largest |λ| is at most zero_hessian (or whose range is 0) is skipped, and with no field left
+// the metric is h_max everywhere (stats.constant_field). After the scaling, the eigenvalues
+// of M are bounded to [1/h_max², 1/h_min²], then the smaller ones raised to λ_max / A²
+// (aspect ratio A). With a complexity target the scaling constant is then solved for again so
+// that the bounded metric still has complexity N (where the bounds allow it: N between the
+// complexities of h_max and of h_min everywhere).
 //
 // Complexity N predicts the number of vertices; a mesh of it has about 2N triangles in 2D
 // and about 6N tetrahedra in 3D.

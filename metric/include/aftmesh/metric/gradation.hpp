@@ -1,16 +1,19 @@
 #pragma once
 // Size gradation of a vertex metric field along the mesh edges (#6), after F. Alauzet, "Size
-// gradation control of anisotropic meshes" (Finite Elem. Anal. Des. 2010), the metric-space
-// variant (§3.1): M_p spans to q as
+// gradation control of anisotropic meshes" (Finite Elem. Anal. Des. 2010), its metric-space
+// variant (the mixed variant, which grows each direction by its physical length, is not
+// implemented): M_p spans to q as
 //
 //   M_p(q) = η² M_p,   η = (1 + ℓ_{M_p}(pq) ln β)^(-1),
 //
 // ℓ_{M_p}(pq) = sqrt(pq^T M_p pq): sizes grow from p by at most the factor 1 + ℓ ln β (the
 // first order of β^ℓ) in every direction, with M_p's anisotropy. Then M_q <- M_q ∩ M_p(q)
-// (intersect_metrics), and the same from q to p. Passes over all edges (alternately forwards
-// and backwards, updated in place) until no metric changes by more than the tolerance, or
-// max_passes. Sizes only decrease; a metric that already satisfies the bound (a uniform one,
-// anisotropic or not) is left untouched.
+// (the simultaneous reduction of intersect_metrics), and the same from q to p. Passes over the
+// edges, alternately forwards and backwards and updated in place, until a pass changes no
+// metric by more than the tolerance, or max_passes; after the first pass only edges with an
+// end changed since their last check are visited. Sizes only decrease; a metric that already
+// satisfies the bound (a uniform one, anisotropic or not) is left untouched. An isotropic size
+// grows by |pq| ln β along each edge: h = h_0 + d ln β along a straight line of edges.
 #include <aftmesh/core/ids.hpp>
 #include <aftmesh/core/mesh.hpp>
 #include <aftmesh/metric/mesh_parameters.hpp>
@@ -28,7 +31,7 @@ struct GradationOptions {
 };
 
 struct GradationStats {
-  int passes = 0;               // passes over all edges, the last one without change
+  int passes = 0;               // passes over the edges, the last one without change
   bool converged = false;       // false: stopped at max_passes with changes still made
   std::size_t corrections = 0;  // intersections applied
 };
