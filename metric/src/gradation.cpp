@@ -2,8 +2,6 @@
 #include <aftmesh/metric/gradation.hpp>
 #include <aftmesh/metric/intersection.hpp>
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -36,23 +34,6 @@ double spanning_factor(const Matrix<Dim>& m_p, const Vector<Dim>& e, double log_
 template <int Dim>
 bool exceeds(const Matrix<Dim>& m_q, const Matrix<Dim>& m_p, double eta2, double slack) {
   return !positive_definite<Dim>(slack * m_q - eta2 * m_p);
-}
-
-// intersect_metrics by the same simultaneous reduction, with M1 = L L^T (Cholesky) and the
-// closed-form eigensolver: P = L^-T V where V diagonalizes L^-1 M2 L^-T, so the intersection
-// is L V diag(max(1, λ)) V^T L^T. About 3x faster; the passes do millions of them.
-template <int Dim>
-Matrix<Dim> intersect_fast(const Matrix<Dim>& m1, const Matrix<Dim>& m2) {
-  const Eigen::LLT<Matrix<Dim>> llt(m1);
-  if (llt.info() != Eigen::Success) return intersect_metrics<Dim>(m1, m2);
-  const auto l = llt.matrixL();
-  const Matrix<Dim> half = l.solve(m2);
-  const Matrix<Dim> a = l.solve(half.transpose());
-  Eigen::SelfAdjointEigenSolver<Matrix<Dim>> eig;
-  eig.computeDirect(0.5 * (a + a.transpose()));
-  const Matrix<Dim> lv = l * eig.eigenvectors();
-  const Matrix<Dim> m = lv * eig.eigenvalues().cwiseMax(1.0).asDiagonal() * lv.transpose();
-  return 0.5 * (m + m.transpose());
 }
 
 void check_beta(double beta) {
@@ -121,8 +102,9 @@ GradationStats grade_metric(const SimplexMesh<Dim>& mesh,
     if (!exceeds<Dim>(metric[q], metric[p], eta2, slack)) return false;
     const Matrix<Dim> grown = eta2 * metric[p];
     // Where the spanned metric asks for more in every direction it is the intersection.
-    metric[q] =
-        positive_definite<Dim>(grown - metric[q]) ? grown : intersect_fast<Dim>(metric[q], grown);
+    metric[q] = positive_definite<Dim>(grown - metric[q])
+                    ? grown
+                    : intersect_metrics<Dim>(metric[q], grown);
     changed_now[q] = 1;
     ++stats.corrections;
     return true;
