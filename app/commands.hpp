@@ -15,5 +15,6 @@ void add_quality_command(CLI::App& app, Run& run);
 void add_plot_command(CLI::App& app, Run& run);
 void add_convert_command(CLI::App& app, Run& run);  // convert.cpp
 void add_inspect_command(CLI::App& app, Run& run);  // inspect.cpp
+void add_metric_command(CLI::App& app, Run& run);   // metric_cmd.cpp
 
 }  // namespace aftmesh::cli

@@ -17,7 +17,7 @@ aftmesh_add_test(metric_tests metric metric/mesh_parameters_test.cpp
   metric/interpolation_test.cpp metric/sources_test.cpp metric/background_mesh_test.cpp
   metric/mesh_control_test.cpp
   metric/recovery_test.cpp metric/smoothing_test.cpp metric/error_metric_test.cpp
-  metric/gradation_test.cpp)
+  metric/gradation_test.cpp metric/solution_metric_test.cpp)
 aftmesh_add_test(remesh_tests remesh remesh/quality_test.cpp remesh/aft2d_test.cpp)
 target_compile_definitions(remesh_tests PRIVATE AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
 target_sources(remesh_tests PRIVATE remesh/fuzz_regressions_test.cpp)
@@ -162,13 +162,21 @@ set_tests_properties(solver_io.cgnscheck PROPERTIES LABELS solver_io TIMEOUT 120
   SKIP_RETURN_CODE 77)
 
 add_executable(cli_tests app/cli_test.cpp app/cases_test.cpp)
-target_sources(cli_tests PRIVATE app/convert_test.cpp app/inspect_test.cpp)
+target_sources(cli_tests PRIVATE app/convert_test.cpp app/metric_cmd_test.cpp app/inspect_test.cpp)
 target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE AFTMESH_EXECUTABLE="$<TARGET_FILE:aftmesh>"
   AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
 aftmesh_set_warnings(cli_tests)
 add_dependencies(cli_tests aftmesh)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
+
+# The stress suite (#11): random domains, size fields and solutions, each run in a child
+# process; .ci/run runs it for a bounded time, ctest a few runs of it.
+add_executable(aftmesh_stress stress/stress2d.cpp)
+target_link_libraries(aftmesh_stress PRIVATE aftmesh::remesh aftmesh::metric CLI11::CLI11)
+aftmesh_set_warnings(aftmesh_stress)
+add_test(NAME stress.smoke COMMAND aftmesh_stress --runs 40 --seed 11)
+set_tests_properties(stress.smoke PROPERTIES LABELS stress TIMEOUT 600)
 
 # find_package(aftmesh) from an installed tree. Not under the sanitizers: the installed
 # static libraries would need the sanitizer runtime in the consumer too.

@@ -125,8 +125,8 @@ double metric_length(const Curve2& curve, int span, const SizeField<2>& field) {
   return tabulate(curve, span, field, hint).length.back();
 }
 
-std::vector<Vector<2>> discretize(const Curve2& curve, const SizeField<2>& field,
-                                  double max_sides) {
+std::vector<Vector<2>> discretize(const Curve2& curve, const SizeField<2>& field, double max_sides,
+                                  int min_sides) {
   Id hint = no_id;
   std::vector<Vector<2>> nodes{curve.points().front()};
   // A polyline keeps every point: each segment on its own. A spline is one piece whose spans
@@ -142,11 +142,15 @@ std::vector<Vector<2>> discretize(const Curve2& curve, const SizeField<2>& field
                      "the size field asks for " + format_count(total) +
                          " boundary sides on this curve, more than the limit of " +
                          format_count(max_sides) + " (a spacing far below the curve's length?)");
+  // Not in 17.3.10: the fewest sides a piece may get (a small hole under a coarse spacing
+  // still gets a triangle's worth of sides, rather than collapsing to a point).
+  const int pieces = curve.kind() == Curve2::Kind::polyline ? curve.spans() : 1;
+  const int least = std::max(1, (min_sides + pieces - 1) / pieces);
   auto emit = [&](int first_span, int last_span) {
     double length = 0;
     for (int s = first_span; s <= last_span; ++s) length += tables[s].length.back();
     // 17.3.10: equal metric steps, as close to 1 as an integer number of sides allows.
-    const int sides = std::max(1, static_cast<int>(std::lround(length)));
+    const int sides = std::max(least, static_cast<int>(std::lround(length)));
     int s = first_span;
     double before = 0;  // length of the spans before s
     for (int k = 1; k < sides; ++k) {

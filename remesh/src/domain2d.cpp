@@ -126,6 +126,27 @@ Domain2 read_domain_2d(const std::string& path) {
 Boundary2 discretize_boundary(const Domain2& domain, const SizeField<2>& field,
                               const MeshLimits& limits) {
   const std::string& file = domain.file;
+  // The limits first, on the polygon of the curves' own points (cheap, and close enough for
+  // an order of magnitude): a spacing a thousand times too small is refused in milliseconds.
+  {
+    Boundary2 coarse;
+    for (const auto& loop : domain.loops) {
+      const Id first = Id(coarse.front.points.size());
+      for (const Curve2& c : loop)
+        for (std::size_t i = 0; i + 1 < c.points().size(); ++i)
+          coarse.front.points.push_back(c.points()[i]);
+      const Id m = Id(coarse.front.points.size()) - first;
+      for (Id i = 0; i < m; ++i) coarse.front.sides.push_back({first + i, first + (i + 1) % m});
+    }
+    const double predicted = predict_triangles(coarse, field);
+    if (!(predicted <= limits.max_triangles))
+      throw InputError(file, "",
+                       "the size field asks for about " + format_count(predicted) +
+                           " triangles, more than the limit of " +
+                           format_count(limits.max_triangles) +
+                           " (check the spacing's units; `aftmesh mesh --max-elements N` raises "
+                           "the limit)");
+  }
   Boundary2 out;
   std::vector<std::vector<Vector<2>>> rings;
   std::vector<std::vector<int>> ring_markers;
@@ -138,7 +159,9 @@ Boundary2 discretize_boundary(const Domain2& domain, const SizeField<2>& field,
       const Curve2& c = loop[k];
       std::vector<Vector<2>> nodes;
       try {
-        nodes = discretize(c, field, limits.max_boundary_sides - sides);
+        // A loop of one curve needs 3 sides, of two curves 2 each, to enclose an area.
+        const int least = loop.size() == 1 ? 3 : loop.size() == 2 ? 2 : 1;
+        nodes = discretize(c, field, limits.max_boundary_sides - sides, least);
       } catch (const InputError& e) {
         throw InputError(file, "loop " + std::to_string(l) + ", curve " + std::to_string(k),
                          e.what());
@@ -234,14 +257,6 @@ Boundary2 discretize_boundary(const Domain2& domain, const SizeField<2>& field,
       out.front.markers.push_back(ring_markers[l][i]);
     }
   }
-  const double predicted = predict_triangles(out, field);
-  if (!(predicted <= limits.max_triangles))
-    throw InputError(file, "",
-                     "the size field asks for about " + format_count(predicted) +
-                         " triangles, more than the limit of " +
-                         format_count(limits.max_triangles) +
-                         " (check the spacing's units; `aftmesh mesh --max-elements N` raises "
-                         "the limit)");
   return out;
 }
 

@@ -269,7 +269,10 @@ std::size_t split_pass(Mesh2& m, const SizeField<2>& field, VertexTransforms& tv
       if (l > limit) longest.emplace_back(-l, c, i);
     }
   std::sort(longest.begin(), longest.end());
-  std::vector<bool> locked(m.num_cells(), false);  // new cells are never in `longest`
+  // One split per cell per pass. New cells are never in `longest`, but they can be the
+  // neighbour d across a later entry's side: they are born locked (a split once wrote past the
+  // end of this array there; found by the stress suite, tests/stress).
+  std::vector<bool> locked(m.num_cells(), false);
   std::size_t splits = 0;
   for (const auto& [minus_length, c, i] : longest) {
     const Id d = n[3 * c + i];
@@ -290,6 +293,7 @@ std::size_t split_pass(Mesh2& m, const SizeField<2>& field, VertexTransforms& tv
     m.cell2vert[3 * d + 0] = vd, m.cell2vert[3 * d + 1] = vb, m.cell2vert[3 * d + 2] = p;
     const Id c2 = m.add_cell({vc, p, vb}, marker);
     const Id d2 = m.add_cell({vd, p, va}, marker);
+    locked.resize(m.num_cells(), true);
     // Neighbours opposite each vertex, in cell order: c (C, A, P), c2 (C, P, B), d (D, B, P),
     // d2 (D, P, A).
     n.resize(std::size_t(m.num_cells()) * 3);

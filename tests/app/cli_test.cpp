@@ -73,6 +73,7 @@ TEST(Cli, BadInputNamesTheFileAndTheLine) {
 // --max-elements moves the limit.
 TEST(Cli, MeshRefusesARunawaySizeField) {
   const std::string out = temp("never.mesh");
+  std::filesystem::remove(out);
   Result r = run("mesh " AFTMESH_CASES "/square/domain.json --size 1e-4 -o " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(one_line(r.err)) << r.err;
@@ -83,7 +84,8 @@ TEST(Cli, MeshRefusesARunawaySizeField) {
   r = run("mesh " AFTMESH_CASES "/square/domain.json --size 0.05 --max-elements 100 -o " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("limit of 100"), std::string::npos) << r.err;
-  r = run("mesh " AFTMESH_CASES "/square/domain.json --size 0.05 --max-elements 2000 -o " + out);
+  r = run("mesh " AFTMESH_CASES "/square/domain.json --size 0.05 --max-elements 2000 -o " +
+          temp("small.mesh"));
   EXPECT_EQ(r.code, 0) << r.err;
 }
 

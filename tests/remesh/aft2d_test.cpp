@@ -173,10 +173,15 @@ TEST(Aft2d, SizeFieldsAskingForTooMuchAreRejectedBeforeMeshing) {
     }
     return std::string("no error");
   };
-  // 1e-9 on a unit square (one curve): 4e9 boundary sides; refused before they are made.
-  EXPECT_EQ(message({{"loops", {square}}, {"spacing", 1e-9}}, {}),
+  // 1e-9 on a unit square: 2.3e18 triangles, refused first; with no limit on triangles, 4e9
+  // boundary sides (one curve), refused before they are made.
+  EXPECT_NE(message({{"loops", {square}}, {"spacing", 1e-9}}, {}).find("about 2.31e+18 triangles"),
+            std::string::npos);
+  MeshLimits sides_only;
+  sides_only.max_triangles = 1e300;
+  EXPECT_EQ(message({{"loops", {square}}, {"spacing", 1e-9}}, sides_only),
             "big.json:loop 0, curve 0: the size field asks for 4e+09 boundary sides on this "
-            "curve, more than the limit of 5e+07 (a spacing far below the curve's length?)");
+            "curve, more than the limit of 1e+07 (a spacing far below the curve's length?)");
   // 1e-4: 4e4 sides, fine; 2.3e8 triangles, not.
   const std::string many = message({{"loops", {square}}, {"spacing", 1e-4}}, {});
   EXPECT_EQ(many.rfind("big.json: the size field asks for about 2.31e+08 triangles, more than "
@@ -190,6 +195,23 @@ TEST(Aft2d, SizeFieldsAskingForTooMuchAreRejectedBeforeMeshing) {
             std::string::npos);
   low.max_triangles = 1000;
   EXPECT_EQ(message({{"loops", {square}}, {"spacing", 0.05}}, low), "no error");
+}
+
+// A hole far smaller than the spacing keeps three sides (a triangle of a hole), not one.
+TEST(Aft2d, HoleSmallerThanTheSpacingKeepsThreeSides) {
+  std::vector<Vector<2>> hole;
+  for (int k = 0; k < 12; ++k)
+    hole.push_back(
+        {0.5 + 0.02 * std::cos(-2 * M_PI * k / 12), 0.5 + 0.02 * std::sin(-2 * M_PI * k / 12)});
+  json spline = polygon_loop(hole, 2);
+  spline["curves"][0]["type"] = "spline";
+  const json spec = {{"loops", {polygon_loop({{0, 0}, {1, 0}, {1, 1}, {0, 1}}, 1), spline}},
+                     {"spacing", 0.5}};
+  const Meshed m = mesh_domain(spec);
+  expect_valid(m, "small hole");
+  int hole_sides = 0;
+  for (int marker : m.result.mesh.facet_marker) hole_sides += marker == 2;
+  EXPECT_EQ(hole_sides, 3);
 }
 
 // Strongly graded fields (a point source 75 times finer than the rest) take the ADT path of

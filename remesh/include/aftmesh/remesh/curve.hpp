@@ -37,9 +37,10 @@ class Curve2 {
 // The nodes of one curve, first and last included, at equal steps of metric arc length
 // (17.3.10). A polyline is discretized segment by segment, keeping its points. More than
 // `max_sides` sides (a size field far below the curve's length) is an InputError (no file: the
-// caller names it) saying how many the field asks for.
+// caller names it) saying how many the field asks for. At least `min_sides` sides: a loop of
+// one curve needs 3 to enclose an area even when the spacing exceeds the curve's length.
 std::vector<Vector<2>> discretize(const Curve2& curve, const SizeField<2>& field,
-                                  double max_sides = 5e7);
+                                  double max_sides = 1e7, int min_sides = 1);
 
 // A count for messages: "3.2e+09", "5e+07", "1.2e+03".
 std::string format_count(double n);

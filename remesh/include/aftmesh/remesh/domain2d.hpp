@@ -34,13 +34,14 @@ struct Boundary2 {
 // about more triangles than max_triangles (predict_triangles), is an InputError before any
 // triangle is made. Both can be raised (`aftmesh mesh --max-elements`).
 struct MeshLimits {
-  double max_boundary_sides = 5e7;
+  double max_boundary_sides = 1e7;
   double max_triangles = 5e7;
 };
 
 // 17.3.10 for every curve, then the checks that need the discretized loops: loops that cross
 // themselves or each other (named, with the place), a hole outside the outer loop, a loop inside
-// a hole, a degenerate (zero-area) loop; then the limits. A loop with the wrong orientation is
+// a hole, a degenerate (zero-area) loop; the limits before all that (the triangle count on the
+// polygon of the curves' points). A loop with the wrong orientation is
 // reversed, with a warning. Throws InputError.
 Boundary2 discretize_boundary(const Domain2& domain, const SizeField<2>& field,
                               const MeshLimits& limits = {});
