@@ -62,8 +62,10 @@ std::string solution(const std::string& name, bool with_nan = false) {
 
 TEST(MetricCommand, TanhFrontToAMetricOfTheAskedComplexity) {
   const std::string mesh = solution("front"), out = temp("metric.mesh");
-  const Result r = run("metric " + mesh + " --field f --complexity 3000 --hmin 1e-4 --hmax 0.3 "
-                       "--max-aspect 1000 --gradation 1.5 -o " + out);
+  const Result r = run("metric " + mesh +
+                       " --field f --complexity 3000 --hmin 1e-4 --hmax 0.3 "
+                       "--max-aspect 1000 --gradation 1.5 -o " +
+                       out);
   ASSERT_EQ(r.code, 0) << r.err;
   // "complexity X: about X vertices and Y triangles"
   const std::size_t at = r.out.find("\ncomplexity ");
@@ -85,8 +87,10 @@ TEST(MetricCommand, TanhFrontToAMetricOfTheAskedComplexity) {
   // The native format holds all three, and inspect reads the metric back: the same
   // complexity.
   const std::string h5 = temp("metric.h5");
-  const Result native = run("metric " + mesh + " --field f --complexity 3000 --hmin 1e-4 "
-                            "--hmax 0.3 --max-aspect 1000 --gradation 1.5 -o " + h5);
+  const Result native = run("metric " + mesh +
+                            " --field f --complexity 3000 --hmin 1e-4 "
+                            "--hmax 0.3 --max-aspect 1000 --gradation 1.5 -o " +
+                            h5);
   ASSERT_EQ(native.code, 0) << native.err;
   EXPECT_EQ(native.err.find("warning"), std::string::npos) << native.err;
   const Result inspect = run("inspect " + h5);
@@ -131,8 +135,8 @@ TEST(MetricCommand, ConstantFieldIsHmaxWithANotice) {
   for (std::size_t i = 0; i < vertices.size(); ++i) sol << "4.5\n";
   sol << "End\n# SolAtVertices 1 c\n";
   sol.close();
-  const Result r = run("metric " + mesh + " --field c --complexity 100 --hmax 0.5 -o " +
-                       temp("m.mesh"));
+  const Result r =
+      run("metric " + mesh + " --field c --complexity 100 --hmax 0.5 -o " + temp("m.mesh"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("aftmesh: notice: " + mesh + ": field c has no curvature"),
             std::string::npos)

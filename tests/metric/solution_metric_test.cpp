@@ -9,6 +9,7 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -136,6 +137,47 @@ TEST(SolutionMetric, SeveralFieldsAreIntersected) {
   }
 }
 
+// The demonstration of the Ceres fit: 1% noise on a smooth solution makes the raw
+// metric (recovered Hessians of the noise) violate the gradation and sprinkle spurious
+// refinement spots; the fitted metric has fewer of both.
+TEST(SolutionMetric, SmoothingANoisySolutionsMetric) {
+  Mesh2 m = test::square_mesh(60);
+  test::jiggle(m, 0.2 / 60, 3);
+  std::mt19937_64 rng(5);
+  Field u{"u", FieldKind::scalar, 1, {}};
+  for (Id v = 0; v < m.num_verts(); ++v) {
+    const double x = m.point(v)[0], y = m.point(v)[1];
+    const double noise = (double(rng() >> 11) * 0x1.0p-53 - 0.5) * 0.02;  // +-1%
+    u.values.push_back(std::tanh(4 * (x + 0.5 * y - 0.7)) * (1 + noise));
+  }
+  m.vert_fields.push_back(u);
+  SolutionMetricOptions o;
+  o.fields = {"u"};
+  o.lp.complexity = 1500;
+  o.lp.h_min = 1e-3;
+  o.lp.h_max = 0.5;
+  o.lp.max_aspect = 100;
+  const std::vector<Matrix<2>> raw = solution_metric(m, o, "noisy.h5");
+  o.smooth = true;
+  SolutionMetricReport r;
+  const std::vector<Matrix<2>> fitted = solution_metric(m, o, "noisy.h5", &r);
+  ASSERT_TRUE(r.smoothing);
+  EXPECT_TRUE(r.smoothing->usable);
+  EXPECT_LT(r.smoothing->final.total(), r.smoothing->initial.total());
+  const auto edges = mesh_edges(m);
+  const std::size_t raw_violations = count_size_ratio_violations(m, edges, raw, 1.5);
+  const std::size_t fitted_violations = count_size_ratio_violations(m, edges, fitted, 1.5);
+  const std::size_t raw_spots = count_refinement_spots(m, edges, raw, 0.1);
+  const std::size_t fitted_spots = count_refinement_spots(m, edges, fitted, 0.1);
+  std::printf(
+      "1%% noise: gradation violations %zu -> %zu, refinement spots %zu -> %zu (%zu edges)\n",
+      raw_violations, fitted_violations, raw_spots, fitted_spots, edges.size());
+  EXPECT_GT(raw_violations, 50u);
+  EXPECT_LT(fitted_violations, raw_violations / 5);
+  EXPECT_GT(raw_spots, 4u);
+  EXPECT_LT(fitted_spots, raw_spots / 4);
+}
+
 TEST(SolutionMetric, ConstantFieldGivesHmaxWithANotice) {
   Mesh2 m = test::square_mesh(10);
   m.vert_fields.push_back({"c", FieldKind::scalar, 1, std::vector<double>(m.num_verts(), 3.0)});
@@ -158,8 +200,8 @@ TEST(SolutionMetric, ConstantFieldGivesHmaxWithANotice) {
 
 TEST(SolutionMetric, BadFieldsAreInputErrorsNamingFileAndField) {
   Mesh2 m = mesh_with(6, "pressure", front);
-  m.vert_fields.push_back({"velocity", FieldKind::vector, 2,
-                           std::vector<double>(2 * std::size_t(m.num_verts()), 1.0)});
+  m.vert_fields.push_back(
+      {"velocity", FieldKind::vector, 2, std::vector<double>(2 * std::size_t(m.num_verts()), 1.0)});
   m.cell_fields.push_back({"rho", FieldKind::scalar, 1, std::vector<double>(m.num_cells(), 1)});
   SolutionMetricOptions o;
   o.lp.complexity = 100;

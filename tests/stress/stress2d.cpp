@@ -5,6 +5,7 @@
 // anything else fails the suite.
 //
 //   aftmesh_stress [--seconds S] [--runs N] [--seed SEED] [--only K] [--timeout T]
+//                  [--max-triangles N]
 //
 // Run K of seed SEED is the same case on every machine (std::mt19937_64 and our own
 // distributions); --only K reruns it alone, in this process, with its messages. Prints the
@@ -27,6 +28,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <map>
@@ -66,8 +68,8 @@ json star_loop(Random& r, double cx, double cy, double radius, bool ccw, int mar
   }
   points.push_back(points[0]);
   const bool spline = r.chance(0.3);
-  return {{"curves", {{{"type", spline ? "spline" : "polyline"}, {"points", points},
-                       {"marker", marker}}}}};
+  return {{"curves",
+           {{{"type", spline ? "spline" : "polyline"}, {"points", points}, {"marker", marker}}}}};
 }
 
 json parameters(double angle, double h1, double h2) {
@@ -89,12 +91,16 @@ json random_spacing(Random& r, std::string& kind) {
     for (int s = r.integer(1, 3); s > 0; --s) {
       const double x = r.between(-8, 8), y = r.between(-8, 8);
       if (r.chance(0.5))
-        sources.push_back({{"type", "point"}, {"points", {{x, y}}},
-                           {"delta1", r.log_between(0.02, 0.5)}, {"D", r.between(0.5, 3)},
+        sources.push_back({{"type", "point"},
+                           {"points", {{x, y}}},
+                           {"delta1", r.log_between(0.02, 0.5)},
+                           {"D", r.between(0.5, 3)},
                            {"xc", r.between(0, 2)}});
       else
-        sources.push_back({{"type", "line"}, {"points", {{x, y}, {x + r.between(-3, 3), y + 1}}},
-                           {"delta1", r.log_between(0.03, 0.5)}, {"D", r.between(0.5, 3)},
+        sources.push_back({{"type", "line"},
+                           {"points", {{x, y}, {x + r.between(-3, 3), y + 1}}},
+                           {"delta1", r.log_between(0.03, 0.5)},
+                           {"D", r.between(0.5, 3)},
                            {"xc", r.between(0, 2)}});
     }
     return {{"constant", {{"spacing", r.log_between(0.3, 3)}}}, {"sources", sources}};
@@ -129,8 +135,8 @@ std::vector<double> random_solution(Random& r, const Mesh2& m, std::string& kind
   const int terms = r.integer(1, 3);
   std::vector<std::array<double, 6>> t(terms);  // centre, angle, width, amplitude, tanh?
   for (auto& c : t)
-    c = {r.between(-8, 8), r.between(-8, 8), r.between(0, M_PI), r.log_between(0.05, 5),
-         r.between(-2, 2), r.chance(0.5) ? 1.0 : 0.0};
+    c = {r.between(-8, 8),       r.between(-8, 8), r.between(0, M_PI),
+         r.log_between(0.05, 5), r.between(-2, 2), r.chance(0.5) ? 1.0 : 0.0};
   const double noise = r.chance(0.3) ? r.log_between(1e-4, 1e-1) : 0.0;
   for (Id v = 0; v < m.num_verts(); ++v) {
     const double x = m.point(v)[0], y = m.point(v)[1];
@@ -154,15 +160,15 @@ struct Outcome {
 };
 
 // One run: a domain, its mesh, its validity; then a solution's metric on that mesh.
-Outcome run_case(std::uint64_t seed, int k, bool verbose) {
+Outcome run_case(std::uint64_t seed, int k, bool verbose, double max_triangles) {
   Random r{std::mt19937_64(seed * 1000003u + std::uint64_t(k))};
   std::string field_kind;
   // Mostly well-formed domains (holes in four slots that cannot overlap, inside an outer
   // loop that holds them); one in ten wild (holes anywhere, any size, any orientation),
   // which should mostly be clear errors.
   const bool wild = r.chance(0.1);
-  json loops = json::array({star_loop(r, 0, 0, 10, !r.chance(0.05), 1,
-                                      wild ? r.between(0.2, 0.9) : r.between(0, 0.4))});
+  json loops = json::array(
+      {star_loop(r, 0, 0, 10, !r.chance(0.05), 1, wild ? r.between(0.2, 0.9) : r.between(0, 0.4))});
   const double slots[4][2] = {{-2.5, -2.5}, {2.5, -2.5}, {-2.5, 2.5}, {2.5, 2.5}};
   for (int h = r.integer(0, 4); h > 0; --h) {
     if (wild)
@@ -183,10 +189,10 @@ Outcome run_case(std::uint64_t seed, int k, bool verbose) {
   try {
     const Domain2 domain = domain_from_json(spec, "stress.json");
     MeshLimits limits;
-    limits.max_triangles = 3e5;  // each run a fraction of a second
+    limits.max_triangles = max_triangles;  // each run a fraction of a second
     const Boundary2 boundary = discretize_boundary(domain, *domain.spacing, limits);
     Aft2Options aft;
-    aft.max_triangles = 1'200'000;
+    aft.max_triangles = std::size_t(4 * max_triangles);
     Aft2Result result = advance_front_2d(boundary.front, *domain.spacing, aft);
     if (result.status != Aft2Result::Status::done) {
       out.code = kClearError;
@@ -252,7 +258,7 @@ std::string error_kind(const std::string& stage, const std::string& message) {
 
 int main(int argc, char** argv) {
   CLI::App app("aftmesh 2D stress suite: random domains, size fields and solutions");
-  double seconds = 60, timeout = 60;
+  double seconds = 60, timeout = 60, max_triangles = 3e5;
   int runs = 1 << 30, only = -1;
   std::uint64_t seed = 2026;
   app.add_option("--seconds", seconds, "Time budget: no run starts after it");
@@ -260,12 +266,16 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "Seed of the whole suite");
   app.add_option("--only", only, "Run case K alone, in this process, verbosely");
   app.add_option("--timeout", timeout, "A run longer than this is a hang (seconds)");
+  app.add_option("--max-triangles", max_triangles,
+                 "Size fields predicting more triangles are refused (a clear error)");
   CLI11_PARSE(app, argc, argv);
 
   if (only >= 0) {
-    const Outcome o = run_case(seed, only, true);
-    std::printf("%s: %s\n", o.code == kValid ? "valid" : o.code == kClearError ? "clear error" :
-                                                                                  "INVALID",
+    const Outcome o = run_case(seed, only, true, max_triangles);
+    std::printf("%s: %s\n",
+                o.code == kValid        ? "valid"
+                : o.code == kClearError ? "clear error"
+                                        : "INVALID",
                 o.message.c_str());
     return o.code == kInvalid ? 1 : 0;
   }
@@ -286,11 +296,11 @@ int main(int argc, char** argv) {
     if (child == 0) {
       close(pipe_fd[0]);
       alarm(unsigned(std::ceil(timeout)));
-      const Outcome o = run_case(seed, k, false);
+      const Outcome o = run_case(seed, k, false, max_triangles);
       const std::string line = o.stage + "\t" + o.message;
       (void)!write(pipe_fd[1], line.data(), line.size());
       close(pipe_fd[1]);
-      _exit(o.code);
+      std::exit(o.code);  // not _exit: under the sanitizers, the leak check runs at exit
     }
     close(pipe_fd[1]);
     std::string line;
@@ -301,9 +311,10 @@ int main(int argc, char** argv) {
     waitpid(child, &status, 0);
     ++done;
     const std::string stage = line.substr(0, line.find('\t'));
-    const std::string message = line.find('\t') == std::string::npos ? "" : line.substr(line.find('\t') + 1);
-    const std::string again =
-        " (rerun: aftmesh_stress --seed " + std::to_string(seed) + " --only " + std::to_string(k) + ")";
+    const std::string message =
+        line.find('\t') == std::string::npos ? "" : line.substr(line.find('\t') + 1);
+    const std::string again = " (rerun: aftmesh_stress --seed " + std::to_string(seed) +
+                              " --only " + std::to_string(k) + ")";
     if (WIFEXITED(status) && WEXITSTATUS(status) == kValid) {
       ++valid;
     } else if (WIFEXITED(status) && WEXITSTATUS(status) == kClearError) {
@@ -325,10 +336,11 @@ int main(int argc, char** argv) {
                          ")" + again);
     }
   }
-  std::printf("stress2d: %d runs in %.0f s (seed %llu): %d valid, %d clear errors, %d invalid, "
-              "%d crashes, %d hangs\n",
-              done, elapsed(), static_cast<unsigned long long>(seed), valid, clear, invalid,
-              crashes, hangs);
+  std::printf(
+      "stress2d: %d runs in %.0f s (seed %llu): %d valid, %d clear errors, %d invalid, "
+      "%d crashes, %d hangs\n",
+      done, elapsed(), static_cast<unsigned long long>(seed), valid, clear, invalid, crashes,
+      hangs);
   for (const auto& [kind, n] : kinds)
     std::printf("  clear error, %s: %d (e.g. %s)\n", kind.c_str(), n,
                 examples[kind].substr(0, 200).c_str());
