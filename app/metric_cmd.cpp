@@ -64,9 +64,9 @@ int run_metric(const MetricCommandOptions& o, SimplexMesh<Dim> mesh) {
   s.lp.h_min = o.h_min > 0 ? o.h_min : d * 1e-7;
   s.lp.max_aspect = o.max_aspect;
   if (s.lp.h_min > s.lp.h_max)
-    throw InputError("--hmin", "",
-                     "h_min " + std::to_string(s.lp.h_min) + " is above h_max " +
-                         std::to_string(s.lp.h_max));
+    throw InputError(
+        "--hmin", "",
+        "h_min " + std::to_string(s.lp.h_min) + " is above h_max " + std::to_string(s.lp.h_max));
   if (o.gradation > 0) s.gradation = o.gradation;
   s.smooth = o.smooth;
 
@@ -88,8 +88,10 @@ int run_metric(const MetricCommandOptions& o, SimplexMesh<Dim> mesh) {
                    o.solution.c_str(), f.name.c_str());
   }
   if (r.lp.constant_field)
-    std::fprintf(stderr, "aftmesh: notice: %s: every field is linear or constant: h_max = %g "
-                 "everywhere\n", o.solution.c_str(), s.lp.h_max);
+    std::fprintf(stderr,
+                 "aftmesh: notice: %s: every field is linear or constant: h_max = %g "
+                 "everywhere\n",
+                 o.solution.c_str(), s.lp.h_max);
   const char* norm_name = std::isinf(s.lp.p) ? "inf" : o.norm.c_str();
   std::printf("Lp metric, p = %s: complexity %.6g before the bounds, %.6g after", norm_name,
               r.lp.complexity_before_bounds, r.lp.complexity);
@@ -99,11 +101,12 @@ int run_metric(const MetricCommandOptions& o, SimplexMesh<Dim> mesh) {
               s.lp.h_min, r.lp.h_min_hits, s.lp.h_max, r.lp.h_max_hits, s.lp.max_aspect,
               r.lp.aspect_hits);
   if (r.smoothing)
-    std::printf("smoothing (Ceres): cost %.6g -> %.6g (fit %.4g, smooth %.4g, gradation %.4g), "
-                "%d iterations, %s\n",
-                r.smoothing->initial.total(), r.smoothing->final.total(), r.smoothing->final.fit,
-                r.smoothing->final.smooth, r.smoothing->final.gradation, r.smoothing->iterations,
-                r.smoothing->termination.c_str());
+    std::printf(
+        "smoothing (Ceres): cost %.6g -> %.6g (fit %.4g, smooth %.4g, gradation %.4g), "
+        "%d iterations, %s\n",
+        r.smoothing->initial.total(), r.smoothing->final.total(), r.smoothing->final.fit,
+        r.smoothing->final.smooth, r.smoothing->final.gradation, r.smoothing->iterations,
+        r.smoothing->termination.c_str());
   if (r.gradation)
     std::printf("gradation %g: %d passes, %zu corrections%s\n", o.gradation, r.gradation->passes,
                 r.gradation->corrections, r.gradation->converged ? "" : " (not converged)");
@@ -127,8 +130,7 @@ int run_metric(const MetricCommandOptions& o, SimplexMesh<Dim> mesh) {
     Progress progress("writing " + o.output);
     std::visit([&](const auto& m) { write_mesh(o.output, m); }, out);
   }
-  std::printf("%s: metric at %u vertices -> %s\n", o.solution.c_str(), vertices,
-              o.output.c_str());
+  std::printf("%s: metric at %u vertices -> %s\n", o.solution.c_str(), vertices, o.output.c_str());
   return 0;
 }
 
@@ -137,17 +139,18 @@ int run_metric(const MetricCommandOptions& o, SimplexMesh<Dim> mesh) {
 void add_metric_command(CLI::App& app, Run& run) {
   auto o = std::make_shared<MetricCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "metric", "The anisotropic metric of a solution's vertex fields (Hessian recovery, Lp "
-                "metric, gradation)");
+      "metric",
+      "The anisotropic metric of a solution's vertex fields (Hessian recovery, Lp "
+      "metric, gradation)");
   cmd->add_option("SOLUTION", o->solution,
                   "Mesh with vertex fields (.h5, .xdmf, .cgns, .msh, .mesh + .sol)")
       ->required();
   cmd->add_option("--field", o->fields, "Scalar vertex field(s) to adapt to: NAME[,NAME...]")
       ->required()
       ->delimiter(',');
-  auto* complexity = cmd->add_option("--complexity", o->complexity,
-                                     "Target complexity N (about N vertices)")
-                         ->check(CLI::PositiveNumber);
+  auto* complexity =
+      cmd->add_option("--complexity", o->complexity, "Target complexity N (about N vertices)")
+          ->check(CLI::PositiveNumber);
   auto* error = cmd->add_option("--error", o->error,
                                 "Target Lp interpolation error, relative to each field's range")
                     ->check(CLI::PositiveNumber);
@@ -176,8 +179,8 @@ void add_metric_command(CLI::App& app, Run& run) {
       if (o->complexity <= 0 && o->error <= 0)
         throw InputError("--complexity", "", "give a target: --complexity N or --error E");
       if (!abilities(o->output).write)  // before any work: an unknown format is an InputError
-        throw InputError(o->output, "", std::string("cannot write ") +
-                                            abilities(o->output).name + " files");
+        throw InputError(o->output, "",
+                         std::string("cannot write ") + abilities(o->output).name + " files");
       AnyMesh mesh;
       {
         Progress progress("reading " + o->solution);

@@ -40,8 +40,7 @@ bool bound(Matrix<Dim>& m, const LpMetricOptions& o) {
   for (int i = 0; i < Dim; ++i) lambda[i] = std::clamp(lambda[i], lo, hi);
   const double floor = lambda.maxCoeff() / (o.max_aspect * o.max_aspect);
   for (int i = 0; i < Dim; ++i) lambda[i] = std::max(lambda[i], floor);
-  if ((lambda - before).cwiseAbs().maxCoeff() <= 1e-12 * before.cwiseAbs().maxCoeff())
-    return false;
+  if ((lambda - before).cwiseAbs().maxCoeff() <= 1e-12 * before.cwiseAbs().maxCoeff()) return false;
   m = eig.eigenvectors() * lambda.asDiagonal() * eig.eigenvectors().transpose();
   return true;
 }
@@ -51,8 +50,7 @@ bool bound(Matrix<Dim>& m, const LpMetricOptions& o) {
 template <int Dim>
 std::vector<Matrix<Dim>> solution_metric(const SimplexMesh<Dim>& mesh,
                                          const SolutionMetricOptions& options,
-                                         const std::string& source,
-                                         SolutionMetricReport* report) {
+                                         const std::string& source, SolutionMetricReport* report) {
   SolutionMetricReport local;
   SolutionMetricReport& r = report ? *report : local;
   r = {};
@@ -71,8 +69,8 @@ std::vector<Matrix<Dim>> solution_metric(const SimplexMesh<Dim>& mesh,
         throw InputError(source, "field " + name,
                          "is a cell field; the metric needs vertex values (" +
                              field_list(mesh.vert_fields) + ")");
-      throw InputError(source, "field " + name, "no such vertex field; " +
-                                                    field_list(mesh.vert_fields));
+      throw InputError(source, "field " + name,
+                       "no such vertex field; " + field_list(mesh.vert_fields));
     }
     if (f->components != 1)
       throw InputError(source, "field " + name,
@@ -80,9 +78,9 @@ std::vector<Matrix<Dim>> solution_metric(const SimplexMesh<Dim>& mesh,
                            " components; the metric needs a scalar field (name one "
                            "component's field, e.g. a velocity magnitude)");
     if (f->size() != n)
-      throw InputError(source, "field " + name,
-                       "has " + std::to_string(f->size()) + " values for " + std::to_string(n) +
-                           " vertices");
+      throw InputError(
+          source, "field " + name,
+          "has " + std::to_string(f->size()) + " values for " + std::to_string(n) + " vertices");
     try {
       Recovered<Dim> rec = recover_derivatives(mesh, f->values, options.recovery);
       SolutionMetricReport::FieldInfo info;
@@ -106,8 +104,8 @@ std::vector<Matrix<Dim>> solution_metric(const SimplexMesh<Dim>& mesh,
   try {
     std::vector<FieldHessian<Dim>> all;
     for (std::size_t i = 0; i < fields.size(); ++i)
-      all.push_back({std::span<const double>(fields[i]->values),
-                     std::span<const Matrix<Dim>>(hessians[i])});
+      all.push_back(
+          {std::span<const double>(fields[i]->values), std::span<const Matrix<Dim>>(hessians[i])});
     lp = lp_metric(mesh, all, options.lp);
   } catch (const InputError& e) {
     rethrow_in(e, source, "metric");
@@ -172,11 +170,11 @@ void set_metric_fields(SimplexMesh<Dim>& mesh, const std::vector<Matrix<Dim>>& m
 }
 
 template std::vector<Matrix<2>> solution_metric<2>(const SimplexMesh<2>&,
-                                                   const SolutionMetricOptions&,
-                                                   const std::string&, SolutionMetricReport*);
+                                                   const SolutionMetricOptions&, const std::string&,
+                                                   SolutionMetricReport*);
 template std::vector<Matrix<3>> solution_metric<3>(const SimplexMesh<3>&,
-                                                   const SolutionMetricOptions&,
-                                                   const std::string&, SolutionMetricReport*);
+                                                   const SolutionMetricOptions&, const std::string&,
+                                                   SolutionMetricReport*);
 template void set_metric_fields<2>(SimplexMesh<2>&, const std::vector<Matrix<2>>&);
 template void set_metric_fields<3>(SimplexMesh<3>&, const std::vector<Matrix<3>>&);
 

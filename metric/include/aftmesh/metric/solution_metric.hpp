@@ -21,10 +21,10 @@ namespace aftmesh {
 struct SolutionMetricOptions {
   std::vector<std::string> fields;  // names of scalar vertex fields, at least one
   RecoveryMethod recovery = RecoveryMethod::least_squares;
-  LpMetricOptions lp;                  // norm, target (complexity or error), bounds
-  std::optional<double> gradation;     // beta: grade the metric (none: no gradation)
-  bool smooth = false;                 // fit a smoothed field with Ceres first
-  MetricSmoothingOptions smoothing;    // used when smooth
+  LpMetricOptions lp;                // norm, target (complexity or error), bounds
+  std::optional<double> gradation;   // beta: grade the metric (none: no gradation)
+  bool smooth = false;               // fit a smoothed field with Ceres first
+  MetricSmoothingOptions smoothing;  // used when smooth
 };
 
 struct SolutionMetricReport {
