@@ -1,8 +1,13 @@
 // The aftmesh tool as a user meets it: exit codes, one-line errors, outputs on disk.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -87,6 +93,51 @@ TEST(Cli, MeshRefusesARunawaySizeField) {
   r = run("mesh " AFTMESH_CASES "/square/domain.json --size 0.05 --max-elements 2000 -o " +
           temp("small.mesh"));
   EXPECT_EQ(r.code, 0) << r.err;
+}
+
+// Nothing lost (#11): a run killed while it writes leaves the user's previous file exactly as
+// it was. The tool writes to ".NAME.tmpPID" beside the target and renames it at the end; the
+// test waits until that temporary holds data, kills the run there, and checks the target.
+TEST(Cli, KilledWhileWritingLeavesThePreviousFile) {
+  const std::string big = temp("big.mesh");
+  ASSERT_EQ(run("mesh " AFTMESH_CASES "/square/domain.json --size 0.003 -o " + big).code, 0);
+  for (const char* name : {"out.msh", "out.h5"}) {
+    SCOPED_TRACE(name);
+    const std::string target = temp(name);
+    ASSERT_EQ(run("mesh " AFTMESH_CASES "/square/domain.json --size 0.2 -o " + target).code, 0);
+    const std::string before = aftmesh::test::slurp(target);
+    bool killed_while_writing = false;
+    for (int attempt = 0; attempt < 5 && !killed_while_writing; ++attempt) {
+      const pid_t child = fork();
+      if (child == 0) {
+        const int null = open("/dev/null", O_WRONLY);
+        dup2(null, 1);
+        dup2(null, 2);
+        execl(AFTMESH_EXECUTABLE, AFTMESH_EXECUTABLE, "-q", "convert", big.c_str(), target.c_str(),
+              static_cast<char*>(nullptr));
+        _exit(127);
+      }
+      const fs::path partial =
+          fs::path(target).parent_path() /
+          ("." + fs::path(target).filename().string() + ".tmp" + std::to_string(child));
+      int status = 0;
+      while (waitpid(child, &status, WNOHANG) == 0) {
+        std::error_code ec;
+        if (fs::exists(partial, ec) && fs::file_size(partial, ec) > 4096) {
+          kill(child, SIGKILL);
+          waitpid(child, &status, 0);
+          killed_while_writing = true;
+          fs::remove(partial);
+          break;
+        }
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+    }
+    ASSERT_TRUE(killed_while_writing) << "the write finished before the test could kill it";
+    EXPECT_TRUE(aftmesh::test::slurp(target) == before) << "the previous file was changed";
+    const Result r = run("quality " + target);
+    EXPECT_EQ(r.code, 0) << r.err;
+  }
 }
 
 TEST(Cli, MeshTheSquareThenCheckIt) {
