@@ -341,22 +341,31 @@ class Generator {
     return empty;
   }
 
+  // The half-widths of the physical box that holds the normalized disc of radius r: T^-1 maps
+  // the disc to an ellipse whose extent along axis i is r |row i of T^-1|. (A square of side
+  // r |T^-1| holds it too, but at an anisotropy of 10^8 that square spans the whole domain
+  // along the short direction: every search then visited every bucket, and a 1000-side front
+  // took minutes. Found by hand while testing #11's degenerate metrics.)
+  static Vec disc_box(const Matrix<2>& t_inv, double r) {
+    return r * Vec(t_inv.row(0).norm(), t_inv.row(1).norm());
+  }
+
   // Does a front side other than s pass within `spacing` (normalized, around m) of point pc?
-  bool near_front(Id s, const Vec& pc, const Vec& m, const Matrix<2>& t, double t_inv_norm,
+  bool near_front(Id s, const Vec& pc, const Vec& m, const Matrix<2>& t, const Matrix<2>& t_inv,
                   double spacing) const {
     const Vec c = t * (pc - m);
-    // A physical box that holds the normalized disc: T^-1 stretches by at most |T^-1|.
-    const double reach = spacing * t_inv_norm;
+    const Vec reach = disc_box(t_inv, spacing);
     bool near = false;
-    side_index_.overlapping(
-        {pc.x() - reach, pc.y() - reach}, {pc.x() + reach, pc.y() + reach}, [&](Id other) {
-          if (near || other == s) return;
-          const Vec u = t * (point(sides_[other].a) - m);
-          const Vec v = t * (point(sides_[other].b) - m);
-          const Vec d = v - u;
-          const double f = std::clamp((c - u).dot(d) / d.squaredNorm(), 0.0, 1.0);
-          near = (u + f * d - c).norm() < spacing;
-        });
+    side_index_.overlapping({pc.x() - reach.x(), pc.y() - reach.y()},
+                            {pc.x() + reach.x(), pc.y() + reach.y()}, [&](Id other) {
+                              if (near || other == s) return;
+                              const Vec u = t * (point(sides_[other].a) - m);
+                              const Vec v = t * (point(sides_[other].b) - m);
+                              const Vec d = v - u;
+                              const double f =
+                                  std::clamp((c - u).dot(d) / d.squaredNorm(), 0.0, 1.0);
+                              near = (u + f * d - c).norm() < spacing;
+                            });
     return near;
   }
 
@@ -369,7 +378,6 @@ class Generator {
     const Vec m = 0.5 * (pa + pb);
     const Matrix<2> t = field_.transformation(m, &hint_);
     const Matrix<2> t_inv = t.inverse();
-    const double t_inv_norm = t_inv.norm();
     const Vec a = t * (pa - m), b = t * (pb - m);
     const double length = (b - a).norm();
     // Step 3: the ideal vertex, on the perpendicular through M, on the left, at delta1 from A, B.
@@ -379,38 +387,38 @@ class Generator {
     const Vec p1 = height * n;
     // Relevant points: front nodes in a circle around M (see the departures above): every node
     // the steps below look at lies within height + r of M in normalized space, a disc that
-    // T^-1 maps into the circle of (height + r) |T^-1|_2 around M. r: delta1 in the recovery
-    // search (times widen); in the normal one candidate nodes lie within node_radius delta1 of
-    // P1 and the crowding test of new points (at most P1 itself) looks 0.5 around them.
-    const double frobenius2 = t_inv.squaredNorm(), det = t_inv.determinant();
-    const double spectral = std::sqrt(
-        0.5 * (frobenius2 + std::sqrt(std::max(frobenius2 * frobenius2 - 4 * det * det, 0.0))));
-    const double radius = wide ? 1.05 * (height + delta1) * spectral * widen
-                               : 1.05 * (height + std::max(node_radius * delta1, 0.5)) * spectral;
+    // T^-1 maps into an ellipse around M, searched through its bounding box. r: delta1 in the
+    // recovery search (times widen); in the normal one candidate nodes lie within
+    // node_radius delta1 of P1 and the crowding test of new points (at most P1 itself) looks
+    // 0.5 around them.
+    const Vec radius =
+        disc_box(t_inv, wide ? 1.05 * (height + delta1) * widen
+                             : 1.05 * (height + std::max(node_radius * delta1, 0.5)));
     std::vector<Candidate>& candidates = candidates_;
     std::vector<Vec>& nearby = nearby_;  // relevant nodes in normalized space (proximity test)
     candidates.clear();
     nearby.clear();
-    nodes_.overlapping(
-        {m.x() - radius, m.y() - radius}, {m.x() + radius, m.y() + radius}, [&](Id slot) {
-          const Id v = node_of_slot_[slot];
-          if (v == side.a || v == side.b) return;
-          const Vec q = t * (point(v) - m);
-          nearby.push_back(q);
-          const double along = q.dot(n);
-          if (along <= 0) return;  // not on the domain side
-          // Step 4(a): front nodes inside the circle (P1, delta1); ordered by the
-          // centre of the circle through A, B and the node, on the line M-P1.
-          if (!wide && (q - p1).norm() >= node_radius * delta1) return;
-          const double centre = (q.squaredNorm() - 0.25 * length * length) / (2 * along);
-          double order = centre;
-          if (wide) {
-            // Recovery: any node on the left, the best-shaped triangle first.
-            const double la = (q - a).norm(), lb = (q - b).norm();
-            order = -std::min({la, lb, length}) / std::max({la, lb, length});
-          }
-          candidates.push_back({order, v, q});
-        });
+    nodes_.overlapping({m.x() - radius.x(), m.y() - radius.y()},
+                       {m.x() + radius.x(), m.y() + radius.y()}, [&](Id slot) {
+                         const Id v = node_of_slot_[slot];
+                         if (v == side.a || v == side.b) return;
+                         const Vec q = t * (point(v) - m);
+                         nearby.push_back(q);
+                         const double along = q.dot(n);
+                         if (along <= 0) return;  // not on the domain side
+                         // Step 4(a): front nodes inside the circle (P1, delta1); ordered by the
+                         // centre of the circle through A, B and the node, on the line M-P1.
+                         if (!wide && (q - p1).norm() >= node_radius * delta1) return;
+                         const double centre =
+                             (q.squaredNorm() - 0.25 * length * length) / (2 * along);
+                         double order = centre;
+                         if (wide) {
+                           // Recovery: any node on the left, the best-shaped triangle first.
+                           const double la = (q - a).norm(), lb = (q - b).norm();
+                           order = -std::min({la, lb, length}) / std::max({la, lb, length});
+                         }
+                         candidates.push_back({order, v, q});
+                       });
     std::stable_sort(candidates.begin(), candidates.end(),
                      [](const Candidate& x, const Candidate& y) { return x.order < y.order; });
     // Step 4(b): new points P1..P5 along the height, after the nodes.
@@ -441,7 +449,7 @@ class Generator {
       if (crowded) continue;
       // Step 6: back to physical space with T^-1.
       const Vec pc = m + t_inv * cand.normalized;
-      if (near_front(s, pc, m, t, t_inv_norm, spacing)) continue;
+      if (near_front(s, pc, m, t, t_inv, spacing)) continue;
       if (consistent(s, pc, no_id)) {
         const Id c = mesh_.add_vertex(pc);
         degree_.push_back(0);

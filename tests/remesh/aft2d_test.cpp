@@ -214,6 +214,18 @@ TEST(Aft2d, HoleSmallerThanTheSpacingKeepsThreeSides) {
   EXPECT_EQ(hole_sides, 3);
 }
 
+// Anisotropy 10^8 (#11's degenerate metrics): a valid mesh, quickly. The node search's box
+// once was the square that holds the normalized disc, which at this stretching spans the whole
+// domain along the short direction: every step visited every bucket (minutes for this).
+TEST(Aft2d, ExtremeAnisotropyMeshesQuickly) {
+  const json spec = {
+      {"loops", {polygon_loop({{0, 0}, {1, 0}, {1, 1}, {0, 1}}, 1)}},
+      {"spacing", {{"constant", {{"directions", {{1, 0}, {0, 1}}}, {"spacings", {0.002, 2e5}}}}}}};
+  const Meshed m = mesh_domain(spec);
+  expect_valid(m, "anisotropy 1e8");
+  EXPECT_EQ(m.result.mesh.num_cells(), 1000u);  // 500 sides above, 500 below, one layer
+}
+
 // Strongly graded fields (a point source 75 times finer than the rest) take the ADT path of
 // the generator instead of the bucket grid: the same validity.
 TEST(Aft2d, StronglyGradedDomainsAreValid) {

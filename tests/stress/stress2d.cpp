@@ -118,6 +118,10 @@ json random_spacing(Random& r, std::string& kind) {
                 parameters(r.between(0, M_PI), h, big), parameters(r.between(0, M_PI), h, big)}}}}};
   }
   kind = "degenerate";
+  if (r.chance(0.1)) {  // stretched 10^4 to 10^8
+    const double h = r.log_between(0.02, 0.5), a = r.between(0, M_PI);
+    return {{"constant", parameters(a, h, h * r.log_between(1e4, 1e8))}};
+  }
   return r.chance(0.5) ? r.log_between(1e-9, 1e-3) : r.log_between(100, 1e9);
 }
 
