@@ -1,5 +1,7 @@
 #include "canvas.hpp"
 
+#include "colour.hpp"
+
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <aftmesh/core/error.hpp>
@@ -49,6 +51,23 @@ void Canvas::finish() {
     throw WorkError(file_.target() +
                     ": cannot write the picture: " + cairo_status_to_string(status));
   file_.commit();
+}
+
+void draw_text(cairo_t* cr, const std::string& s, double x, double y, double size, double align) {
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, s.c_str(), &e);
+  cairo_move_to(cr, x - align * e.x_advance, y);
+  cairo_show_text(cr, s.c_str());
+}
+
+void fill_viridis_ramp(cairo_t* cr, double x, double y, double w, double h) {
+  for (int i = 0; i < 100; ++i) {
+    const Rgb c = viridis(i / 99.0);
+    cairo_set_source_rgb(cr, c.r, c.g, c.b);
+    cairo_rectangle(cr, x + w * i / 100.0, y, w / 100.0 + 0.5, h);
+    cairo_fill(cr);
+  }
 }
 
 }  // namespace aftmesh::cli

@@ -32,4 +32,11 @@ class Canvas {
   cairo_t* cr_ = nullptr;
 };
 
+// Draws s at (x, y) (baseline) in the current colour; align 0 left, 0.5 centred, 1 right.
+void draw_text(cairo_t* cr, const std::string& s, double x, double y, double size,
+               double align = 0);
+
+// Fills the rectangle with the viridis ramp (colour.hpp), left to right, for colour bars.
+void fill_viridis_ramp(cairo_t* cr, double x, double y, double w, double h);
+
 }  // namespace aftmesh::cli

@@ -27,14 +27,6 @@ std::string number(double x) {
   return s;
 }
 
-void text(cairo_t* cr, const std::string& s, double x, double y, double size, double align = 0) {
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  cairo_move_to(cr, x - align * e.x_advance, y);
-  cairo_show_text(cr, s.c_str());
-}
-
 // One panel: the histogram of `d` in the box (x0, y0, w, h).
 void draw_panel(cairo_t* cr, const Distribution& d, double x0, double y0, double w, double h) {
   const double left = x0 + 58, right = x0 + w - 14, top = y0 + 42, bottom = y0 + h - 44;
@@ -43,7 +35,7 @@ void draw_panel(cairo_t* cr, const Distribution& d, double x0, double y0, double
 
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
-  text(cr, d.title, x0 + 10, y0 + 16, 13);
+  draw_text(cr, d.title, x0 + 10, y0 + 16, 13);
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   char stats[160];
   if (d.count) {
@@ -53,12 +45,12 @@ void draw_panel(cairo_t* cr, const Distribution& d, double x0, double y0, double
     std::snprintf(band, sizeof band, "%.1f%% in [%.3g, %.3g]", 100 * d.in_band_fraction(),
                   d.band_min, d.band_max);
     cairo_set_source_rgb(cr, 0.18, 0.45, 0.18);
-    text(cr, band, right, y0 + 16, 11, 1);
+    draw_text(cr, band, right, y0 + 16, 11, 1);
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   } else {
     std::snprintf(stats, sizeof stats, "no values");
   }
-  text(cr, stats, x0 + 10, y0 + 32, 10.5);
+  draw_text(cr, stats, x0 + 10, y0 + 32, 10.5);
 
   // Percentage of the values in each bin; the vertical scale a round number above the peak.
   std::size_t peak = 0;
@@ -102,8 +94,8 @@ void draw_panel(cairo_t* cr, const Distribution& d, double x0, double y0, double
     cairo_set_dash(cr, nullptr, 0, 0);
     // The label on the side with more room.
     const bool right_half = px(d.optimal) > (left + right) / 2;
-    text(cr, "optimal " + number(d.optimal), px(d.optimal) + (right_half ? -4 : 4), top + 12, 10,
-         right_half ? 1 : 0);
+    draw_text(cr, "optimal " + number(d.optimal), px(d.optimal) + (right_half ? -4 : 4), top + 12,
+              10, right_half ? 1 : 0);
   }
 
   // Axes, ticks and labels.
@@ -118,24 +110,24 @@ void draw_panel(cairo_t* cr, const Distribution& d, double x0, double y0, double
     cairo_move_to(cr, px(t), bottom);
     cairo_line_to(cr, px(t), bottom + 4);
     cairo_stroke(cr);
-    text(cr, number(t), px(t), bottom + 16, 10, 0.5);
+    draw_text(cr, number(t), px(t), bottom + 16, 10, 0.5);
   }
   for (double t = 0; t <= y_max + 1e-9 * y_step; t += y_step) {
     cairo_move_to(cr, left - 4, py(t));
     cairo_line_to(cr, left, py(t));
     cairo_stroke(cr);
-    text(cr, number(t), left - 6, py(t) + 3.5, 10, 1);
+    draw_text(cr, number(t), left - 6, py(t) + 3.5, 10, 1);
   }
-  text(cr, d.title, (left + right) / 2, bottom + 34, 11, 0.5);
+  draw_text(cr, d.title, (left + right) / 2, bottom + 34, 11, 0.5);
   cairo_save(cr);
   cairo_translate(cr, x0 + 14, (top + bottom) / 2);
   cairo_rotate(cr, -M_PI / 2);
-  text(cr, "% of values", 0, 0, 11, 0.5);
+  draw_text(cr, "% of values", 0, 0, 11, 0.5);
   cairo_restore(cr);
   // Values outside the histogram's range, counted but not drawn.
   cairo_set_source_rgb(cr, 0.45, 0.45, 0.45);
-  if (d.below) text(cr, "< " + std::to_string(d.below) + " below", left + 4, top + 12, 10);
-  if (d.above) text(cr, std::to_string(d.above) + " above >", right - 2, top + 26, 10, 1);
+  if (d.below) draw_text(cr, "< " + std::to_string(d.below) + " below", left + 4, top + 12, 10);
+  if (d.above) draw_text(cr, std::to_string(d.above) + " above >", right - 2, top + 26, 10, 1);
 }
 
 }  // namespace
@@ -153,7 +145,7 @@ void plot_histograms(const QualityReport& report, const std::string& path,
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   if (!title.empty()) {
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    text(cr, title, margin, margin + 16, 16);
+    draw_text(cr, title, margin, margin + 16, 16);
   }
   for (std::size_t i = 0; i < panels.size(); ++i)
     draw_panel(cr, *panels[i], margin + double(i % columns) * panel_w,
@@ -176,14 +168,14 @@ void plot_histograms(const QualityReport& report, const std::string& path,
   cairo_stroke(cr);
   cairo_set_dash(cr, nullptr, 0, 0);
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-  text(cr, "percentage of the values in each bin", kx + 22, ky, 11);
-  text(cr, "the band counted as good", kx + 22, ky + 22, 11);
-  text(cr, "optimal value: the regular element", kx + 22, ky + 44, 11);
-  text(cr, "of exactly the requested size (17.3.15)", kx + 22, ky + 58, 11);
-  text(cr,
-       report.in_metric ? "measured in the metric of the size field"
-                        : "measured with unit size (no size field)",
-       kx + 22, ky + 80, 11);
+  draw_text(cr, "percentage of the values in each bin", kx + 22, ky, 11);
+  draw_text(cr, "the band counted as good", kx + 22, ky + 22, 11);
+  draw_text(cr, "optimal value: the regular element", kx + 22, ky + 44, 11);
+  draw_text(cr, "of exactly the requested size (17.3.15)", kx + 22, ky + 58, 11);
+  draw_text(cr,
+            report.in_metric ? "measured in the metric of the size field"
+                             : "measured with unit size (no size field)",
+            kx + 22, ky + 80, 11);
   page.finish();
 }
 

@@ -22,14 +22,6 @@ std::string number(double x) {
   return s;
 }
 
-void text(cairo_t* cr, const std::string& s, double x, double y, double size, double align = 0) {
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  cairo_move_to(cr, x - align * e.x_advance, y);
-  cairo_show_text(cr, s.c_str());
-}
-
 // Positive vertex values on a log colour scale over [lo, hi].
 struct LogScale {
   double lo, hi;
@@ -42,12 +34,7 @@ struct LogScale {
 // The colour bar with ticks at the powers of ten (and 2, 5 times them when few) in the range.
 void draw_colour_bar(cairo_t* cr, const LogScale& scale, const std::string& label, double x,
                      double y, double w, double h) {
-  for (int i = 0; i < 100; ++i) {
-    const Rgb c = viridis(i / 99.0);
-    cairo_set_source_rgb(cr, c.r, c.g, c.b);
-    cairo_rectangle(cr, x + w * i / 100.0, y, w / 100.0 + 0.5, h);
-    cairo_fill(cr);
-  }
+  fill_viridis_ramp(cr, x, y, w, h);
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   cairo_set_line_width(cr, 1);
   std::vector<double> ticks = {scale.lo};
@@ -68,9 +55,9 @@ void draw_colour_bar(cairo_t* cr, const LogScale& scale, const std::string& labe
     cairo_move_to(cr, tx, y + h);
     cairo_line_to(cr, tx, y + h + 4);
     cairo_stroke(cr);
-    text(cr, number(t), tx, y + h + 16, 11, 0.5);
+    draw_text(cr, number(t), tx, y + h + 16, 11, 0.5);
   }
-  text(cr, label, x + w + 16, y + h - 1, 12);
+  draw_text(cr, label, x + w + 16, y + h - 1, 12);
 }
 
 // The ellipse {x : x^T M x <= 1} at `centre` (page coordinates, y down), its largest semi-axis
@@ -175,13 +162,14 @@ void draw_picture(const Mesh2& mesh, const VertexMetrics<2>& m, const std::vecto
   }
 
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-  text(cr, title, margin, margin + 4, 16);
+  draw_text(cr, title, margin, margin + 4, 16);
   draw_colour_bar(cr, colours, label, margin, top + h + 20, std::min(420.0, w), 12);
-  text(cr,
-       "ellipses: the unit ball of the metric at one vertex per about " + number(glyph_spacing) +
-           " px, axes along the directions in the ratio of the spacings (its size: the "
-           "colour of the smallest spacing picture)",
-       margin, top + h + 70, 11);
+  draw_text(cr,
+            "ellipses: the unit ball of the metric at one vertex per about " +
+                number(glyph_spacing) +
+                " px, axes along the directions in the ratio of the spacings (its size: the "
+                "colour of the smallest spacing picture)",
+            margin, top + h + 70, 11);
   canvas.finish();
 }
 

@@ -36,12 +36,7 @@ void draw_title(cairo_t* cr, const std::string& title, double x, double y) {
 }
 
 void draw_colour_bar(cairo_t* cr, double x, double y, double w, double h) {
-  for (int i = 0; i < 100; ++i) {
-    const Rgb c = viridis(i / 99.0);
-    cairo_set_source_rgb(cr, c.r, c.g, c.b);
-    cairo_rectangle(cr, x + w * i / 100.0, y, w / 100.0 + 0.5, h);
-    cairo_fill(cr);
-  }
+  fill_viridis_ramp(cr, x, y, w, h);
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   cairo_set_font_size(cr, 12);
   cairo_move_to(cr, x, y + h + 14);
