@@ -148,7 +148,10 @@ void BackgroundMesh<Dim>::sort_cells_for_locality() {
   std::vector<Id> cells;
   cells.reserve(mesh_.cell2vert.size());
   std::vector<int> markers;
+  original_cell_.clear();
+  original_cell_.reserve(n);
   for (const auto& [key, c] : keys) {
+    original_cell_.push_back(c);
     for (Id v : mesh_.cell(c)) cells.push_back(v);
     if (!mesh_.cell_marker.empty()) markers.push_back(mesh_.cell_marker[c]);
   }

@@ -51,6 +51,8 @@ class BackgroundMesh {
 
   // The cells, renumbered in a space-filling-curve order for locality (vertices keep theirs).
   const SimplexMesh<Dim>& mesh() const { return mesh_; }
+  // The index, in the mesh given to the constructor, of cell c of mesh().
+  Id original_cell(Id c) const { return original_cell_[c]; }
   const std::vector<NodalMetric<Dim>>& nodal() const { return nodal_; }
 
  private:
@@ -64,6 +66,7 @@ class BackgroundMesh {
   SimplexMesh<Dim> mesh_;
   std::vector<NodalMetric<Dim>> nodal_;
   std::vector<Id> cell2cell_;
+  std::vector<Id> original_cell_;
   // Boundary facets as (cell, local facet), and a box tree over them and over the cells.
   std::vector<std::pair<Id, int>> boundary_;
   BoxTree<Dim> cell_tree_;
