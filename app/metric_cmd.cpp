@@ -15,108 +15,27 @@
 
 #include "commands.hpp"
 #include "convert.hpp"
+#include "metric_options.hpp"
 #include "progress.hpp"
 
 namespace aftmesh::cli {
 namespace {
 
 struct MetricCommandOptions {
-  std::string solution, output, norm = "2", recovery = "lsq";
-  std::vector<std::string> fields;
-  double complexity = 0, error = 0;
-  double h_min = 0, h_max = 0, max_aspect = 1e6;
-  double gradation = 0;
-  bool smooth = false;
+  std::string solution, output;
+  MetricCliOptions metric;
 };
-
-double parse_norm(const std::string& s) {
-  if (s == "inf" || s == "infinity") return std::numeric_limits<double>::infinity();
-  try {
-    std::size_t used = 0;
-    const double p = std::stod(s, &used);
-    if (used == s.size() && p >= 1 && std::isfinite(p)) return p;
-  } catch (const std::exception&) {
-  }
-  throw InputError("--norm", "", "'" + s + "' is not a norm: 1, 2, any p >= 1, or inf");
-}
-
-// The domain's extent: the default h_max (no element larger than the domain) and h_min.
-template <int Dim>
-double diameter(const SimplexMesh<Dim>& mesh) {
-  Vector<Dim> lo = Vector<Dim>::Constant(std::numeric_limits<double>::max()), hi = -lo;
-  for (Id v = 0; v < mesh.num_verts(); ++v) {
-    lo = lo.cwiseMin(mesh.point(v));
-    hi = hi.cwiseMax(mesh.point(v));
-  }
-  return mesh.num_verts() > 0 ? (hi - lo).norm() : 1.0;
-}
 
 template <int Dim>
 int run_metric(const MetricCommandOptions& o, SimplexMesh<Dim> mesh) {
-  SolutionMetricOptions s;
-  s.fields = o.fields;
-  s.recovery = o.recovery == "l2" ? RecoveryMethod::double_l2 : RecoveryMethod::least_squares;
-  s.lp.p = parse_norm(o.norm);
-  s.lp.complexity = o.complexity;
-  s.lp.error = o.error;
-  const double d = diameter(mesh);
-  s.lp.h_max = o.h_max > 0 ? o.h_max : d;
-  s.lp.h_min = o.h_min > 0 ? o.h_min : d * 1e-7;
-  s.lp.max_aspect = o.max_aspect;
-  if (s.lp.h_min > s.lp.h_max)
-    throw InputError(
-        "--hmin", "",
-        "h_min " + std::to_string(s.lp.h_min) + " is above h_max " + std::to_string(s.lp.h_max));
-  if (o.gradation > 0) s.gradation = o.gradation;
-  s.smooth = o.smooth;
-
+  const SolutionMetricOptions s = solution_metric_options(o.metric, mesh);
   SolutionMetricReport r;
   std::vector<Matrix<Dim>> metric;
   {
     Progress progress("computing the metric");
     metric = solution_metric(mesh, s, o.solution, &r);
   }
-  for (const SolutionMetricReport::FieldInfo& f : r.fields) {
-    std::printf("field %s: values in [%.6g, %.6g]", f.name.c_str(), f.min, f.max);
-    if (f.grown_patches) std::printf(", %zu patches grown", f.grown_patches);
-    if (f.rank_deficient) std::printf(", %zu rank-deficient fits", f.rank_deficient);
-    std::printf("\n");
-    if (f.constant)
-      std::fprintf(stderr,
-                   "aftmesh: notice: %s: field %s has no curvature (|H| = 0): it asks for no "
-                   "refinement\n",
-                   o.solution.c_str(), f.name.c_str());
-  }
-  if (r.lp.constant_field)
-    std::fprintf(stderr,
-                 "aftmesh: notice: %s: every field is linear or constant: h_max = %g "
-                 "everywhere\n",
-                 o.solution.c_str(), s.lp.h_max);
-  const char* norm_name = std::isinf(s.lp.p) ? "inf" : o.norm.c_str();
-  std::printf("Lp metric, p = %s: complexity %.6g before the bounds, %.6g after", norm_name,
-              r.lp.complexity_before_bounds, r.lp.complexity);
-  if (o.complexity > 0) std::printf(" (target %.6g)", o.complexity);
-  std::printf("\n");
-  std::printf("bounds: h_min %g (%zu eigenvalues), h_max %g (%zu), aspect %g (%zu vertices)\n",
-              s.lp.h_min, r.lp.h_min_hits, s.lp.h_max, r.lp.h_max_hits, s.lp.max_aspect,
-              r.lp.aspect_hits);
-  if (r.smoothing)
-    std::printf(
-        "smoothing (Ceres): cost %.6g -> %.6g (fit %.4g, smooth %.4g, gradation %.4g), "
-        "%d iterations, %s\n",
-        r.smoothing->initial.total(), r.smoothing->final.total(), r.smoothing->final.fit,
-        r.smoothing->final.smooth, r.smoothing->final.gradation, r.smoothing->iterations,
-        r.smoothing->termination.c_str());
-  if (r.gradation)
-    std::printf("gradation %g: %d passes, %zu corrections%s\n", o.gradation, r.gradation->passes,
-                r.gradation->corrections, r.gradation->converged ? "" : " (not converged)");
-  if (r.bounded_after) std::printf("bounds applied again at %zu vertices\n", r.bounded_after);
-  std::printf("complexity %.6g: about %.0f vertices and %.0f %s\n", r.complexity, r.complexity,
-              (Dim == 2 ? 2 : 6) * r.complexity, Dim == 2 ? "triangles" : "tetrahedra");
-  std::printf("time: recovery %.3f s, Lp %.3f s", r.seconds_recovery, r.seconds_lp);
-  if (r.smoothing) std::printf(", smoothing %.3f s", r.seconds_smoothing);
-  if (r.gradation) std::printf(", gradation %.3f s", r.seconds_gradation);
-  std::printf("\n");
+  print_metric_report(o.metric, s, r, o.solution, Dim);
 
   set_metric_fields(mesh, metric);
   const unsigned vertices = unsigned(mesh.num_verts());
@@ -145,38 +64,13 @@ void add_metric_command(CLI::App& app, Run& run) {
   cmd->add_option("SOLUTION", o->solution,
                   "Mesh with vertex fields (.h5, .xdmf, .cgns, .msh, .mesh + .sol)")
       ->required();
-  cmd->add_option("--field", o->fields, "Scalar vertex field(s) to adapt to: NAME[,NAME...]")
-      ->required()
-      ->delimiter(',');
-  auto* complexity =
-      cmd->add_option("--complexity", o->complexity, "Target complexity N (about N vertices)")
-          ->check(CLI::PositiveNumber);
-  auto* error = cmd->add_option("--error", o->error,
-                                "Target Lp interpolation error, relative to each field's range")
-                    ->check(CLI::PositiveNumber);
-  complexity->excludes(error);
-  cmd->add_option("--norm", o->norm, "The Lp norm of the error: 1, 2 (default) or inf");
-  cmd->add_option("--hmin", o->h_min, "Smallest size (default: 1e-7 x the domain's diameter)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--hmax", o->h_max, "Largest size (default: the domain's diameter)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--max-aspect", o->max_aspect, "Largest aspect ratio (default 1e6)")
-      ->check(CLI::Range(1.0, 1e12));
-  cmd->add_option("--gradation", o->gradation,
-                  "Bound the size growth per unit metric length by this factor (e.g. 1.5)")
-      ->check(CLI::Range(1.0, 1e6));
-  cmd->add_flag("--smooth", o->smooth,
-                "Fit a smoothed log-metric field with Ceres before the gradation");
-  cmd->add_option("--recovery", o->recovery,
-                  "Hessian recovery: lsq (quadratic patch fit, default) or l2 (double L2 "
-                  "projection)")
-      ->check(CLI::IsMember({"lsq", "l2"}));
+  add_metric_options(cmd, o->metric)->required();
   cmd->add_option("-o,--output", o->output,
                   "Output: the mesh with the vertex fields metric, spacings, directions")
       ->required();
   cmd->callback([o, &run] {
     run = [o] {
-      if (o->complexity <= 0 && o->error <= 0)
+      if (o->metric.complexity <= 0 && o->metric.error <= 0)
         throw InputError("--complexity", "", "give a target: --complexity N or --error E");
       if (!abilities(o->output).write)  // before any work: an unknown format is an InputError
         throw InputError(o->output, "",

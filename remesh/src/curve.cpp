@@ -19,6 +19,7 @@ std::string format_count(double n) {
 Curve2::Curve2(Kind kind, std::vector<Vector<2>> points, int marker)
     : kind_(kind), points_(std::move(points)), marker_(marker) {
   assert(points_.size() >= 2);
+  if (kind_ == Kind::path && points_.size() >= 3) return;
   if (kind_ != Kind::spline || points_.size() < 3) {
     kind_ = Kind::polyline;  // two points: a straight segment either way
     return;
@@ -70,7 +71,7 @@ Curve2::Curve2(Kind kind, std::vector<Vector<2>> points, int marker)
 Vector<2> Curve2::at(int s, double t) const {
   const Vector<2>& p0 = points_[s];
   const Vector<2>& p1 = points_[s + 1];
-  if (kind_ == Kind::polyline) return (1 - t) * p0 + t * p1;
+  if (kind_ != Kind::spline) return (1 - t) * p0 + t * p1;
   const double t2 = t * t, t3 = t2 * t;
   return (2 * t3 - 3 * t2 + 1) * p0 + (t3 - 2 * t2 + t) * tangents_[2 * s] +
          (-2 * t3 + 3 * t2) * p1 + (t3 - t2) * tangents_[2 * s + 1];
@@ -79,7 +80,7 @@ Vector<2> Curve2::at(int s, double t) const {
 Vector<2> Curve2::derivative(int s, double t) const {
   const Vector<2>& p0 = points_[s];
   const Vector<2>& p1 = points_[s + 1];
-  if (kind_ == Kind::polyline) return p1 - p0;
+  if (kind_ != Kind::spline) return p1 - p0;
   const double t2 = t * t;
   return (6 * t2 - 6 * t) * p0 + (3 * t2 - 4 * t + 1) * tangents_[2 * s] + (-6 * t2 + 6 * t) * p1 +
          (3 * t2 - 2 * t) * tangents_[2 * s + 1];
@@ -129,8 +130,8 @@ std::vector<Vector<2>> discretize(const Curve2& curve, const SizeField<2>& field
                                   int min_sides) {
   Id hint = no_id;
   std::vector<Vector<2>> nodes{curve.points().front()};
-  // A polyline keeps every point: each segment on its own. A spline is one piece whose spans
-  // are walked in sequence.
+  // A polyline keeps every point: each segment on its own. A spline or a path is one piece
+  // whose spans are walked in sequence.
   std::vector<LengthTable> tables;
   double total = 0;
   for (int s = 0; s < curve.spans(); ++s) {

@@ -3,6 +3,9 @@
 //  - A polyline: straight segments between its points; every point is a corner.
 //  - A spline: the composite cubic spline through its points (chord-length parameter, natural
 //    end conditions; periodic when the curve is closed, i.e. its last point is its first).
+//  - A path: straight segments between its points, but only its ends are corners: nodes are
+//    placed along the whole polygon as along one curve (remeshing follows an old boundary
+//    through its nodes this way, #7, without keeping them).
 // Discretization puts nodes at equal steps of metric arc length, the length integrated along
 // the curve in the local normalized space (|T c'(t)| dt), so spacing and stretching follow the
 // size field; the curve's end points (and a polyline's points) are always nodes.
@@ -14,7 +17,7 @@ namespace aftmesh {
 
 class Curve2 {
  public:
-  enum class Kind { polyline, spline };
+  enum class Kind { polyline, spline, path };
   Curve2(Kind kind, std::vector<Vector<2>> points, int marker);
 
   Kind kind() const { return kind_; }

@@ -1,0 +1,263 @@
+// aftmesh remesh SOLUTION (--field NAME --complexity N [...] | --metric FILE |
+// --metric-analytic NAME) -o NEW (#7): a new mesh adapted to the metric, with the fields of
+// the solution carried over, and a short report.
+#include <aftmesh/core/error.hpp>
+#include <aftmesh/remesh/remesh.hpp>
+#include <aftmesh/solver_io/mesh_file.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "commands.hpp"
+#include "convert.hpp"
+#include "json_output.hpp"
+#include "metric_options.hpp"
+#include "progress.hpp"
+
+namespace aftmesh::cli {
+namespace {
+
+struct RemeshCommandOptions {
+  std::string solution, output, metric_file, analytic, transfer = "linear", json;
+  MetricCliOptions metric;
+  double analytic_scale = 1, corner_angle = 30;
+  double max_elements = MeshLimits{}.max_triangles;
+  int passes = 1;
+  bool spline = false;
+};
+
+nlohmann::json to_json(const MetricConformity& c) {
+  return {{"edges", c.edges},
+          {"edges_in_range", c.edges_in_range},
+          {"in_range_fraction", c.in_range_fraction()},
+          {"length", {{"min", c.min_length}, {"mean", c.mean_length}, {"max", c.max_length}}},
+          {"quality", {{"min", c.min_quality}, {"mean", c.mean_quality}}},
+          {"below_0.5", c.below_half}};
+}
+
+nlohmann::json to_json(const RemeshReport& r) {
+  return {
+      {"old", {{"vertices", r.old_vertices}, {"cells", r.old_cells}}},
+      {"new",
+       {{"vertices", r.new_vertices},
+        {"cells", r.new_cells},
+        {"boundary_sides", r.boundary_sides},
+        {"fixed_points", r.fixed_points}}},
+      {"seconds",
+       {{"metric", r.seconds_metric},
+        {"background", r.seconds_background},
+        {"boundary", r.seconds_boundary},
+        {"advancing_front", r.seconds_generation},
+        {"improvement", r.seconds_improvement},
+        {"transfer", r.seconds_transfer},
+        {"conformity", r.seconds_conformity}}},
+      {"improvement",
+       {{"swaps", r.swaps}, {"moves", r.moves}, {"splits", r.splits}, {"collapses", r.collapses}}},
+      {"conformity", to_json(r.conformity)},
+      {"warnings", r.warnings}};
+}
+
+void print_conformity(const char* against, const MetricConformity& c) {
+  std::printf(
+      "  conformity (%s): %.2f%% of %zu edges of metric length in [1/sqrt2, sqrt2] (min %.3g, "
+      "mean %.3g, max %.3g); quality in the metric mean %.3f, min %.3f (%zu below 0.5)\n",
+      against, 100 * c.in_range_fraction(), c.edges, c.min_length, c.mean_length, c.max_length,
+      c.mean_quality, c.min_quality, c.below_half);
+}
+
+void print_report(const RemeshReport& r) {
+  std::printf("  old: %zu vertices, %zu triangles\n", r.old_vertices, r.old_cells);
+  std::printf("  new: %zu vertices, %zu triangles, %zu boundary sides (%zu fixed points)\n",
+              r.new_vertices, r.new_cells, r.boundary_sides, r.fixed_points);
+  std::printf(
+      "  time (s): metric %.3f, background mesh %.3f, boundary %.3f, advancing front %.3f, "
+      "improvement %.3f, transfer %.3f, conformity %.3f\n",
+      r.seconds_metric, r.seconds_background, r.seconds_boundary, r.seconds_generation,
+      r.seconds_improvement, r.seconds_transfer, r.seconds_conformity);
+  print_conformity("in the metric it was made for", r.conformity);
+}
+
+// The metric of a metric file (what `aftmesh metric` writes): its vertex field "metric".
+template <int Dim>
+std::vector<Matrix<Dim>> metric_of(const SimplexMesh<Dim>& m, const std::string& path) {
+  const Field* f = m.vert_field("metric");
+  if (!f)
+    throw InputError(path, "",
+                     "no vertex field 'metric' (write one with aftmesh metric ... -o FILE)");
+  if (f->components != symmetric_components(Dim) || f->size() != std::size_t(m.num_verts()))
+    throw InputError(path, "metric",
+                     "a metric is a symmetric tensor of " +
+                         std::to_string(symmetric_components(Dim)) + " components per vertex");
+  std::vector<Matrix<Dim>> out(m.num_verts());
+  for (Id v = 0; v < m.num_verts(); ++v) {
+    const double* c = f->values.data() + std::size_t(v) * f->components;
+    if constexpr (Dim == 2) {
+      out[v] << c[0], c[1], c[1], c[2];
+    } else {
+      out[v] << c[0], c[1], c[3], c[1], c[2], c[4], c[3], c[4], c[5];
+    }
+  }
+  return out;
+}
+
+template <int Dim>
+bool same_vertices(const SimplexMesh<Dim>& a, const SimplexMesh<Dim>& b) {
+  return a.coords == b.coords;
+}
+
+int run_remesh(const RemeshCommandOptions& o, Mesh2 mesh) {
+  RemeshOptions r;
+  r.corner_angle = o.corner_angle;
+  r.spline_boundary = o.spline;
+  r.transfer = o.transfer == "bounded" ? TransferMode::bounded : TransferMode::linear;
+  r.limits.max_triangles = o.max_elements;
+  std::printf("%s: %u vertices, %u triangles\n", o.solution.c_str(), unsigned(mesh.num_verts()),
+              unsigned(mesh.num_cells()));
+  RemeshResult<2> result;
+  nlohmann::json passes = nlohmann::json::array();
+  std::shared_ptr<const SizeField<2>> analytic;
+  if (!o.analytic.empty()) analytic = analytic_metric_2d(o.analytic, o.analytic_scale);
+  for (int pass = 0; pass < o.passes; ++pass) {
+    Progress progress(o.passes > 1 ? "remeshing, pass " + std::to_string(pass + 1) : "remeshing");
+    if (analytic) {
+      // As users do: the analytic metric sampled at the vertices of the mesh in hand, which is
+      // then the background mesh.
+      std::vector<Matrix<2>> metric(mesh.num_verts());
+      for (Id v = 0; v < mesh.num_verts(); ++v) {
+        const Matrix<2> t = analytic->transformation(mesh.point(v));
+        metric[v] = t.transpose() * t;
+      }
+      result = remesh<2>(mesh, metric, r, o.solution);
+    } else if (!o.metric_file.empty()) {
+      AnyMesh read = read_mesh(o.metric_file);
+      auto* m = std::get_if<Mesh2>(&read);
+      if (!m) throw InputError(o.metric_file, "", "a 3D metric for a 2D mesh");
+      const std::vector<Matrix<2>> metric = metric_of(*m, o.metric_file);
+      if (same_vertices(*m, mesh)) {
+        result = remesh<2>(mesh, metric, r, o.solution);
+      } else {
+        // A metric on another mesh: that mesh is the background mesh; the fields still come
+        // through the solution's own mesh.
+        auto background =
+            std::make_shared<const BackgroundMesh<2>>(background_of<2>(*m, metric, o.metric_file));
+        const BackgroundSizeField<2> field(background, r.interpolation);
+        result = remesh<2>(mesh, field, r, o.solution);
+      }
+    } else {
+      const SolutionMetricOptions s = solution_metric_options(o.metric, mesh);
+      SolutionMetricReport metric_report;
+      result = adapt_to_solution<2>(mesh, s, r, o.solution, &metric_report);
+      print_metric_report(o.metric, s, metric_report, o.solution, 2);
+    }
+    for (const std::string& w : result.report.warnings)
+      std::fprintf(stderr, "aftmesh: warning: %s: %s\n", o.solution.c_str(), w.c_str());
+    if (o.passes > 1) std::printf("pass %d:\n", pass + 1);
+    print_report(result.report);
+    nlohmann::json j = to_json(result.report);
+    if (analytic) {
+      const MetricConformity exact = metric_conformity(result.mesh, *analytic);
+      print_conformity(("the analytic metric " + o.analytic).c_str(), exact);
+      j["conformity_analytic"] = to_json(exact);
+    }
+    passes.push_back(std::move(j));
+    if (pass + 1 < o.passes) mesh = result.mesh;
+  }
+  const std::size_t vertices = result.mesh.num_verts(), cells = result.mesh.num_cells();
+  AnyMesh out = std::move(result.mesh);
+  for (const std::string& line : keep_what_format_holds(out, o.output)) {
+    const bool note = line.rfind("note: ", 0) == 0;
+    std::fprintf(stderr, "aftmesh: %s: %s: %s\n", note ? "note" : "warning", o.output.c_str(),
+                 line.c_str() + (note ? 6 : 0));
+  }
+  {
+    Progress progress("writing " + o.output);
+    std::visit([&](const auto& m) { write_mesh(o.output, m); }, out);
+  }
+  if (!o.json.empty()) write_json(o.json, o.passes == 1 ? passes[0] : nlohmann::json(passes));
+  std::printf("%s: %zu vertices, %zu triangles -> %s\n", o.solution.c_str(), vertices, cells,
+              o.output.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void add_remesh_command(CLI::App& app, Run& run) {
+  auto o = std::make_shared<RemeshCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "remesh",
+      "A new mesh adapted to a solution's metric, the old mesh as background mesh, fields "
+      "carried over");
+  cmd->add_option("SOLUTION", o->solution,
+                  "Mesh with vertex fields (.h5, .xdmf, .cgns, .msh, .mesh + .sol)")
+      ->required();
+  CLI::Option* fields = add_metric_options(cmd, o->metric);
+  CLI::Option* metric =
+      cmd->add_option("--metric", o->metric_file,
+                      "Use the metric already computed in FILE (its vertex field 'metric', as "
+                      "aftmesh metric writes it)")
+          ->type_name("FILE");
+  CLI::Option* analytic =
+      cmd->add_option("--metric-analytic", o->analytic,
+                      "Use an analytic metric on the unit square: linear2d, polar1-2d, polar2-2d")
+          ->type_name("NAME");
+  fields->excludes(metric)->excludes(analytic);
+  metric->excludes(analytic);
+  cmd->add_option("--metric-scale", o->analytic_scale,
+                  "Divide the analytic metric's sizes by S (4: the refined variant)")
+      ->check(CLI::PositiveNumber)
+      ->needs(analytic);
+  cmd->add_option("--passes", o->passes,
+                  "With --metric-analytic: remesh K times, each pass on the previous mesh")
+      ->check(CLI::Range(1, 100))
+      ->needs(analytic);
+  cmd->add_option("--transfer", o->transfer,
+                  "Field transfer: linear (P1, exact for linear fields) or bounded (no new "
+                  "extrema, also outside the old mesh)")
+      ->check(CLI::IsMember({"linear", "bounded"}));
+  cmd->add_flag("--spline-boundary", o->spline,
+                "Follow the old boundary by a spline through its nodes (curved boundaries)");
+  cmd->add_option("--corner-angle", o->corner_angle,
+                  "A boundary node where the boundary turns more than DEG is kept (default 30)")
+      ->check(CLI::Range(0.0, 180.0));
+  cmd->add_option("--max-elements", o->max_elements,
+                  "Refuse a metric that asks for more triangles than this (default 5e7)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--json", o->json, "Write the report as JSON to FILE ('-': stdout)")
+      ->type_name("FILE");
+  cmd->add_option("-o,--output", o->output,
+                  "The new mesh, with the fields carried over and the metric")
+      ->required();
+  cmd->callback([o, &run] {
+    run = [o] {
+      if (o->metric_file.empty() && o->analytic.empty()) {
+        if (o->metric.fields.empty())
+          throw InputError("--field", "",
+                           "give the field(s) to adapt to (--field NAME), or a metric "
+                           "(--metric FILE, --metric-analytic NAME)");
+        if (o->metric.complexity <= 0 && o->metric.error <= 0)
+          throw InputError("--complexity", "", "give a target: --complexity N or --error E");
+      }
+      if (!o->analytic.empty()) analytic_metric_2d(o->analytic);  // an unknown name: fail early
+      if (!abilities(o->output).write)
+        throw InputError(o->output, "",
+                         std::string("cannot write ") + abilities(o->output).name + " files");
+      AnyMesh mesh;
+      {
+        Progress progress("reading " + o->solution);
+        mesh = read_mesh(o->solution);
+      }
+      auto* m2 = std::get_if<Mesh2>(&mesh);
+      if (!m2)
+        throw InputError(o->solution, "",
+                         "a 3D mesh: remeshing in 3D arrives with the 3D generator (#8, #10)");
+      return run_remesh(*o, std::move(*m2));
+    };
+  });
+}
+
+}  // namespace aftmesh::cli

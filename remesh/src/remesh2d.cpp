@@ -1,0 +1,227 @@
+// Remeshing a 2D mesh to a metric (#7): the pipeline of remesh.hpp.
+#include <aftmesh/core/error.hpp>
+#include <aftmesh/core/topology.hpp>
+#include <aftmesh/core/validation.hpp>
+#include <aftmesh/remesh/aft2d.hpp>
+#include <aftmesh/remesh/improve2d.hpp>
+#include <aftmesh/remesh/remesh.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <numbers>
+
+namespace aftmesh {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point& start) {
+  const auto now = std::chrono::steady_clock::now();
+  const double s = std::chrono::duration<double>(now - start).count();
+  start = now;
+  return s;
+}
+
+// The old boundary as loops of curves for discretize_boundary (17.3.1, 17.3.10), from the
+// boundary sides of the old cells (oriented with the domain on their left, whatever the
+// orientation of the listed facets), each side with the marker of its listed facet (0 if it
+// has none). A loop is cut into curves at its fixed points: where the marker changes and where
+// the boundary turns by more than the corner angle; each curve follows the old boundary nodes
+// between two fixed points (a path: straight between the nodes; or a spline through them), so
+// the new nodes land on the old boundary and the fixed points stay exactly where they were.
+Domain2 old_boundary(const Mesh2& cells, const Mesh2& old, const RemeshOptions& o,
+                     const std::string& source, std::size_t& fixed_points) {
+  std::map<std::pair<Id, Id>, int> listed;
+  for (Id f = 0; f < old.num_facets(); ++f) {
+    const auto s = old.facet(f);
+    listed[{std::min(s[0], s[1]), std::max(s[0], s[1])}] = old.facet_marker[f];
+  }
+  const std::vector<std::array<Id, 2>> sides = boundary_facets(cells);
+  std::vector<Id> next(cells.num_verts(), no_id);
+  std::vector<int> marker_after(cells.num_verts(), 0);
+  for (const auto& [a, b] : sides) {
+    if (next[a] != no_id)
+      throw InputError(source, "vertex " + std::to_string(a),
+                       "the boundary touches itself at this vertex (two boundary loops meet): "
+                       "it cannot be remeshed as closed loops");
+    next[a] = b;
+    const auto it = listed.find({std::min(a, b), std::max(a, b)});
+    marker_after[a] = it == listed.end() ? 0 : it->second;
+  }
+  const double corner = o.corner_angle * std::numbers::pi / 180;
+  Domain2 domain;
+  domain.file = source;
+  std::vector<char> seen(cells.num_verts(), 0);
+  fixed_points = 0;
+  for (const auto& [first, unused] : sides) {
+    if (seen[first]) continue;
+    std::vector<Id> ring;
+    for (Id v = first; !seen[v]; v = next[v]) {
+      if (next[v] == no_id)
+        throw InputError(source, "vertex " + std::to_string(v), "the boundary is not closed here");
+      seen[v] = 1;
+      ring.push_back(v);
+    }
+    if (ring.back() == no_id || next[ring.back()] != first)
+      throw InputError(source, "vertex " + std::to_string(ring.back()),
+                       "the boundary is not a closed loop here");
+    const std::size_t m = ring.size();
+    std::vector<char> fixed(m, 0);
+    for (std::size_t i = 0; i < m; ++i) {
+      const Id prev = ring[(i + m - 1) % m], v = ring[i], nxt = ring[(i + 1) % m];
+      const Vector<2> d0 = cells.point(v) - cells.point(prev),
+                      d1 = cells.point(nxt) - cells.point(v);
+      const double turn = std::abs(std::atan2(d0.x() * d1.y() - d0.y() * d1.x(), d0.dot(d1)));
+      if (turn > corner || marker_after[prev] != marker_after[v]) fixed[i] = 1;
+    }
+    const auto start = std::find(fixed.begin(), fixed.end(), 1);
+    const std::size_t s = start == fixed.end() ? 0 : std::size_t(start - fixed.begin());
+    std::vector<Curve2> loop;
+    std::vector<Vector<2>> points{cells.point(ring[s])};
+    const Curve2::Kind kind = o.spline_boundary ? Curve2::Kind::spline : Curve2::Kind::path;
+    for (std::size_t k = 1; k <= m; ++k) {
+      const std::size_t i = (s + k) % m;
+      points.push_back(cells.point(ring[i]));
+      if (fixed[i] || k == m) {
+        loop.emplace_back(kind, std::move(points), marker_after[ring[(i + m - 1) % m]]);
+        points = {cells.point(ring[i])};
+      }
+    }
+    fixed_points += std::size_t(std::count(fixed.begin(), fixed.end(), 1));
+    domain.loops.push_back(std::move(loop));
+  }
+  return domain;
+}
+
+RemeshResult<2> remesh_in(const Mesh2& old, const BackgroundMesh<2>& located,
+                          const SizeField<2>& field, const RemeshOptions& o,
+                          const std::string& source, RemeshReport report) {
+  auto clock = std::chrono::steady_clock::now();
+  report.old_vertices = old.num_verts();
+  report.old_cells = old.num_cells();
+  const Domain2 domain = old_boundary(located.mesh(), old, o, source, report.fixed_points);
+  Boundary2 boundary = discretize_boundary(domain, field, o.limits);
+  report.warnings = boundary.warnings;
+  report.boundary_sides = boundary.front.sides.size();
+  report.seconds_boundary = seconds_since(clock);
+
+  Aft2Options aft;
+  aft.max_triangles = std::size_t(std::min(4 * o.limits.max_triangles, 4e18));
+  Aft2Result made = advance_front_2d(boundary.front, field, aft);
+  if (made.status != Aft2Result::Status::done) throw WorkError(source + ": " + made.message);
+  report.seconds_generation = seconds_since(clock);
+
+  const ImproveStats improved = improve_mesh_2d(made.mesh, field, std::move(made.neighbours));
+  report.swaps = improved.swaps;
+  report.moves = improved.moves;
+  report.splits = improved.splits;
+  report.collapses = improved.collapses;
+  report.seconds_improvement = seconds_since(clock);
+
+  RemeshResult<2> out;
+  out.mesh = std::move(made.mesh);
+  Mesh2& mesh = out.mesh;
+  CheckOptions check;
+  check.expected_measure = boundary.area;
+  const MeshCheck checked = check_mesh(mesh, check);
+  if (!checked.ok())
+    throw WorkError(source + ": the remeshed mesh is invalid: " + checked.problems.front());
+
+  // Cell markers (regions): the old cell that holds each new centroid.
+  if (!old.cell_marker.empty()) {
+    Id hint = no_id;
+    mesh.cell_marker.assign(mesh.num_cells(), 0);
+    for (Id c = 0; c < mesh.num_cells(); ++c) {
+      Vector<2> centroid = Vector<2>::Zero();
+      for (Id v : mesh.cell(c)) centroid += mesh.point(v) / 3.0;
+      mesh.cell_marker[c] =
+          old.cell_marker[located.original_cell(located.locate(centroid, &hint).cell)];
+    }
+  }
+  transfer_fields<2>(old, located, mesh, o.transfer, o.fields, source);
+  if (o.metric_fields) {
+    std::vector<Matrix<2>> metric(mesh.num_verts());
+    Id hint = no_id;
+    for (Id v = 0; v < mesh.num_verts(); ++v) {
+      const Matrix<2> t = field.transformation(mesh.point(v), &hint);
+      metric[v] = t.transpose() * t;
+    }
+    set_metric_fields(mesh, metric);
+  }
+  report.seconds_transfer = seconds_since(clock);
+  report.conformity = metric_conformity(mesh, field);
+  report.seconds_conformity = seconds_since(clock);
+  report.new_vertices = mesh.num_verts();
+  report.new_cells = mesh.num_cells();
+  out.report = std::move(report);
+  return out;
+}
+
+// The fields of the old mesh that remeshing writes itself are not carried over.
+Mesh2 without_metric_fields(const Mesh2& old) {
+  Mesh2 m = old;
+  std::erase_if(m.vert_fields, [](const Field& f) {
+    return f.name == "metric" || f.name == "spacings" || f.name == "directions";
+  });
+  return m;
+}
+
+}  // namespace
+
+// 3D arrives with #10: only the 2D instantiations are built.
+template <int Dim>
+RemeshResult<Dim> remesh(const SimplexMesh<Dim>& old, const SizeField<Dim>& field,
+                         const RemeshOptions& o, const std::string& source) {
+  static_assert(Dim == 2);
+  auto clock = std::chrono::steady_clock::now();
+  RemeshReport report;
+  const BackgroundMesh<2> located = background_of<2>(old, {}, source);
+  report.seconds_background = seconds_since(clock);
+  return remesh_in(o.metric_fields ? without_metric_fields(old) : old, located, field, o, source,
+                   report);
+}
+
+template <int Dim>
+RemeshResult<Dim> remesh(const SimplexMesh<Dim>& old, const std::vector<Matrix<Dim>>& metric,
+                         const RemeshOptions& o, const std::string& source) {
+  static_assert(Dim == 2);
+  auto clock = std::chrono::steady_clock::now();
+  RemeshReport report;
+  if (metric.size() != std::size_t(old.num_verts()))
+    throw InputError(source, "",
+                     std::to_string(metric.size()) + " metric values for " +
+                         std::to_string(old.num_verts()) + " vertices");
+  // 17.3.7: the old mesh, with the metric at its vertices, is the background mesh.
+  auto background =
+      std::make_shared<const BackgroundMesh<2>>(background_of<2>(old, metric, source));
+  const BackgroundSizeField<2> field(background, o.interpolation);
+  report.seconds_background = seconds_since(clock);
+  return remesh_in(o.metric_fields ? without_metric_fields(old) : old, *background, field, o,
+                   source, report);
+}
+
+template <int Dim>
+RemeshResult<Dim> adapt_to_solution(const SimplexMesh<Dim>& old,
+                                    const SolutionMetricOptions& metric_options,
+                                    const RemeshOptions& o, const std::string& source,
+                                    SolutionMetricReport* metric_report) {
+  static_assert(Dim == 2);
+  auto clock = std::chrono::steady_clock::now();
+  const std::vector<Matrix<2>> metric =
+      solution_metric<2>(old, metric_options, source, metric_report);
+  const double seconds = seconds_since(clock);
+  RemeshResult<2> out = remesh<2>(old, metric, o, source);
+  out.report.seconds_metric = seconds;
+  return out;
+}
+
+template RemeshResult<2> remesh<2>(const SimplexMesh<2>&, const SizeField<2>&, const RemeshOptions&,
+                                   const std::string&);
+template RemeshResult<2> remesh<2>(const SimplexMesh<2>&, const std::vector<Matrix<2>>&,
+                                   const RemeshOptions&, const std::string&);
+template RemeshResult<2> adapt_to_solution<2>(const SimplexMesh<2>&, const SolutionMetricOptions&,
+                                              const RemeshOptions&, const std::string&,
+                                              SolutionMetricReport*);
+
+}  // namespace aftmesh
