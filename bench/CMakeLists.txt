@@ -40,3 +40,8 @@ add_executable(metric_smoothing_bench metric_smoothing_bench.cpp)
 target_link_libraries(metric_smoothing_bench PRIVATE aftmesh::metric CLI11::CLI11)
 target_include_directories(metric_smoothing_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 aftmesh_set_warnings(metric_smoothing_bench)
+
+# The UGAWG 2D analytic metrics: iterated remeshing of the unit square and its conformity (#7).
+add_executable(remesh_analytic_bench remesh_analytic_bench.cpp)
+target_link_libraries(remesh_analytic_bench PRIVATE aftmesh::remesh aftmesh::solver_io CLI11::CLI11)
+aftmesh_set_warnings(remesh_analytic_bench)

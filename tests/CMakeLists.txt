@@ -18,7 +18,8 @@ aftmesh_add_test(metric_tests metric metric/mesh_parameters_test.cpp
   metric/mesh_control_test.cpp
   metric/recovery_test.cpp metric/smoothing_test.cpp metric/error_metric_test.cpp
   metric/gradation_test.cpp metric/solution_metric_test.cpp)
-aftmesh_add_test(remesh_tests remesh remesh/quality_test.cpp remesh/aft2d_test.cpp)
+aftmesh_add_test(remesh_tests remesh remesh/quality_test.cpp remesh/aft2d_test.cpp
+  remesh/remesh_test.cpp)
 target_compile_definitions(remesh_tests PRIVATE AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
 target_sources(remesh_tests PRIVATE remesh/fuzz_regressions_test.cpp)
 target_compile_definitions(remesh_tests PRIVATE
@@ -162,7 +163,8 @@ set_tests_properties(solver_io.cgnscheck PROPERTIES LABELS solver_io TIMEOUT 120
   SKIP_RETURN_CODE 77)
 
 add_executable(cli_tests app/cli_test.cpp app/cases_test.cpp)
-target_sources(cli_tests PRIVATE app/convert_test.cpp app/metric_cmd_test.cpp app/inspect_test.cpp)
+target_sources(cli_tests PRIVATE app/convert_test.cpp app/metric_cmd_test.cpp app/inspect_test.cpp
+  app/remesh_cmd_test.cpp)
 target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE AFTMESH_EXECUTABLE="$<TARGET_FILE:aftmesh>"
   AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")

@@ -30,7 +30,7 @@ struct EdgeIntegrator {
     const double left = (sm - s0) / 6 * (f0 + 4 * fl + fm);
     const double right = (s1 - sm) / 6 * (fm + 4 * fr + f1);
     const double both = left + right;
-    if (depth <= 0 || std::abs(both - whole) <= 1e-4 * std::abs(both)) return both;
+    if (depth <= 0 || std::abs(both - whole) <= 1e-3 * std::abs(both)) return both;
     return refine(s0, sm, f0, fl, fm, left, depth - 1) +
            refine(sm, s1, fm, fr, f1, right, depth - 1);
   }
@@ -72,10 +72,10 @@ template <int Dim>
 double edge_metric_length(const Vector<Dim>& a, const Vector<Dim>& b, const SizeField<Dim>& field,
                           Id* hint) {
   const EdgeIntegrator<Dim> e{a, b - a, field, hint};
-  // Four panels to start, then adaptive refinement, at most 2^8 panels each.
+  // Two panels to start, then adaptive refinement (relative 1e-3), at most 2^8 panels each.
   double total = 0;
-  for (int i = 0; i < 4; ++i) {
-    const double s0 = i / 4.0, s1 = (i + 1) / 4.0, sm = 0.5 * (s0 + s1);
+  for (int i = 0; i < 2; ++i) {
+    const double s0 = i / 2.0, s1 = (i + 1) / 2.0, sm = 0.5 * (s0 + s1);
     const double f0 = e.speed(s0), fm = e.speed(sm), f1 = e.speed(s1);
     total += e.refine(s0, s1, f0, fm, f1, (s1 - s0) / 6 * (f0 + 4 * fm + f1), 8);
   }

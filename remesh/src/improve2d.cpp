@@ -4,6 +4,7 @@
 #include <aftmesh/core/topology.hpp>
 #include <aftmesh/remesh/improve2d.hpp>
 #include <aftmesh/remesh/quality.hpp>
+#include <aftmesh/remesh/remesh.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -48,7 +49,23 @@ struct VertexTransforms {
   }
   Matrix<2> side(Id a, Id b) const { return 0.5 * (t[a] + t[b]); }
   Matrix<2> cell(const Id* v) const { return (t[v[0]] + t[v[1]] + t[v[2]]) / 3; }
+  // Set by conform_to_metric_2d: side lengths integrated along the side in this field (the
+  // measure conformity is judged by) instead of |T_side v|.
+  const SizeField<2>* integrated = nullptr;
+  mutable Id length_hint = no_id;
+  // Simpson's rule with T at the ends (cached) and at the midpoint: one query (smoothing).
+  double simpson_length(const Mesh2& m, const SizeField<2>& field, Id a, Id b) const {
+    const Vec v = m.point(b) - m.point(a);
+    const Matrix<2> tm = field.transformation(0.5 * (m.point(a) + m.point(b)), &length_hint);
+    return ((t[a] * v).norm() + 4 * (tm * v).norm() + (t[b] * v).norm()) / 6;
+  }
   double length(const Mesh2& m, Id a, Id b) const {
+    if (integrated) {
+      // Simpson's rule first: well inside the band, the adaptive integral would not leave it.
+      const double l = simpson_length(m, *integrated, a, b);
+      if (l > 0.8 && l < 1.25) return l;
+      return edge_metric_length<2>(m.point(a), m.point(b), *integrated, &length_hint);
+    }
     return (side(a, b) * (m.point(b) - m.point(a))).norm();
   }
 };
@@ -520,7 +537,100 @@ std::size_t optimize_worst(Mesh2& m, const VertexTransforms& tv, const std::vect
   return moved;
 }
 
+// Metric spring smoothing (#7; a departure from 17.3.12's spring smoothing, which moves a
+// vertex to its neighbours' centroid and so, in a strongly graded anisotropic metric, drags it
+// towards the coarse side): every side is a spring of rest length 1 in the metric, and an
+// interior vertex moves by relax * mean of (1 - 1/l) (x_w - x_v) over its neighbours w. A move
+// is kept when the star's cells stay positive, the sum of (l - 1)^2 over its sides falls and
+// the star's smallest quality in the metric does not fall below min(before, 0.5).
+std::size_t metric_smooth(Mesh2& m, VertexTransforms& tv, const SizeField<2>& field,
+                          const std::vector<bool>& fixed, int iterations) {
+  const VertexCells vc(m);
+  std::size_t moves = 0;
+  std::vector<Id> ring;
+  auto star = [&](Id v, double& energy, double& worst) {
+    energy = 0;
+    for (Id w : ring) {
+      const double l = tv.simpson_length(m, field, v, w);
+      energy += (l - 1) * (l - 1);
+    }
+    worst = 1;
+    for (Id j = vc.offsets[v]; j < vc.offsets[v + 1]; ++j) {
+      const Id* w = &m.cell2vert[3 * vc.cells[j]];
+      if (!positive(m, w[0], w[1], w[2])) {
+        worst = -1;
+        return;
+      }
+      const Matrix<2> t = tv.cell(w);
+      worst = std::min(worst, mean_ratio(t * m.point(w[0]), t * m.point(w[1]), t * m.point(w[2])));
+    }
+  };
+  for (int it = 0; it < iterations; ++it) {
+    std::size_t moved = 0;
+    for (Id v = 0; v < m.num_verts(); ++v) {
+      if (fixed[v] || vc.offsets[v] == vc.offsets[v + 1]) continue;
+      ring.clear();
+      for (Id j = vc.offsets[v]; j < vc.offsets[v + 1]; ++j)
+        for (int k = 0; k < 3; ++k)
+          if (const Id w = m.cell2vert[3 * vc.cells[j] + k]; w != v) ring.push_back(w);
+      std::sort(ring.begin(), ring.end());
+      ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+      double e0, q0;
+      star(v, e0, q0);
+      const Vec start = m.point(v);
+      const Matrix<2> t_start = tv.t[v];
+      Vec step = Vec::Zero();
+      for (Id w : ring) {
+        const double l = tv.simpson_length(m, field, v, w);
+        if (l > 0) step += (1 - 1 / l) * (m.point(w) - start);
+      }
+      step /= double(ring.size());
+      bool kept = false;
+      for (double relax : {0.5, 0.25}) {
+        m.point(v) = start + relax * step;
+        tv.t[v] = field.transformation(m.point(v), &tv.hint);
+        double e1, q1;
+        star(v, e1, q1);
+        if (q1 > 0 && e1 < e0 && q1 >= std::min(q0, 0.5)) {
+          kept = true;
+          break;
+        }
+      }
+      if (!kept) {
+        m.point(v) = start;
+        tv.t[v] = t_start;
+      } else {
+        ++moved;
+      }
+    }
+    moves += moved;
+    if (moved == 0) break;
+  }
+  return moves;
+}
+
 }  // namespace
+
+ImproveStats conform_to_metric_2d(Mesh2& m, const SizeField<2>& field, int rounds) {
+  ImproveStats stats;
+  std::vector<Id> n = cell_neighbours(m);
+  std::vector<bool> fixed = fixed_vertices(m, n);
+  VertexTransforms tv(m, field);
+  tv.integrated = &field;
+  for (int round = 0; round < rounds; ++round) {
+    const std::size_t splits = split_pass(m, field, tv, std::sqrt(2.0), n, fixed);
+    const std::size_t collapses = collapse_pass(m, tv, std::sqrt(0.5), std::sqrt(2.0), fixed);
+    if (collapses > 0) n = cell_neighbours(m);
+    const std::size_t swaps = swap_with(m, tv, n, 8 * std::size_t(m.num_cells()));
+    const std::size_t moves = metric_smooth(m, tv, field, fixed, 3);
+    stats.splits += splits;
+    stats.collapses += collapses;
+    stats.swaps += swaps;
+    stats.moves += moves;
+    if (splits + collapses + swaps == 0) break;
+  }
+  return stats;
+}
 
 ImproveStats improve_mesh_2d(Mesh2& m, const SizeField<2>& field, std::vector<Id> neighbours) {
   ImproveStats stats;

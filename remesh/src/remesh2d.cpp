@@ -112,11 +112,14 @@ RemeshResult<2> remesh_in(const Mesh2& old, const BackgroundMesh<2>& located,
   if (made.status != Aft2Result::Status::done) throw WorkError(source + ": " + made.message);
   report.seconds_generation = seconds_since(clock);
 
-  const ImproveStats improved = improve_mesh_2d(made.mesh, field, std::move(made.neighbours));
-  report.swaps = improved.swaps;
-  report.moves = improved.moves;
-  report.splits = improved.splits;
-  report.collapses = improved.collapses;
+  const ImproveStats improved =
+      o.improve ? improve_mesh_2d(made.mesh, field, std::move(made.neighbours)) : ImproveStats{};
+  ImproveStats conformed;
+  if (o.improve) conformed = conform_to_metric_2d(made.mesh, field);
+  report.swaps = improved.swaps + conformed.swaps;
+  report.moves = improved.moves + conformed.moves;
+  report.splits = improved.splits + conformed.splits;
+  report.collapses = improved.collapses + conformed.collapses;
   report.seconds_improvement = seconds_since(clock);
 
   RemeshResult<2> out;

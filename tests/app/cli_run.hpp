@@ -1,6 +1,7 @@
 #pragma once
 // Running the aftmesh executable from a test: exit code, stdout and stderr.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <sys/wait.h>
 #include <cstdlib>
@@ -16,12 +17,13 @@ struct Result {
   std::string out, err;
 };
 
-// A folder of this test's own: ctest runs tests in parallel processes.
+// A folder of this test's own: ctest runs tests in parallel processes, and other builds of
+// the suite (other checkouts) may run beside it, hence the suite, the name and the process id.
 inline std::filesystem::path test_dir() {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() /
-      ("aftmesh_cli_" +
-       std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+  const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("aftmesh_cli_" + std::string(info->test_suite_name()) + "_" +
+                                     info->name() + "_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir;
 }

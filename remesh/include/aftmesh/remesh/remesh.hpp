@@ -34,6 +34,8 @@ struct RemeshOptions {
   // How the fields are carried over; names of the fields to carry (empty: all of them).
   TransferMode transfer = TransferMode::linear;
   std::vector<std::string> fields;
+  // Quality enhancement after the front (17.3.12; off only to study the generator alone).
+  bool improve = true;
   // Write the metric at the new vertices as the fields metric, spacings, directions.
   bool metric_fields = true;
   // Guards (domain2d.hpp); the generator stops at 4 times max_triangles.

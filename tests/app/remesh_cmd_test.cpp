@@ -1,0 +1,115 @@
+// aftmesh remesh: a solution -> a mesh adapted to it, fields carried over, with the report; a
+// metric file from aftmesh metric; the analytic metrics; bad input as exit 2 on one line.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_run.hpp"
+
+namespace {
+
+using aftmesh::test::one_line;
+using aftmesh::test::Result;
+using aftmesh::test::run;
+using aftmesh::test::slurp;
+using aftmesh::test::temp;
+
+// The square meshed by the tool at h = 0.05 as .msh, with a vertex field u (a tanh front) in
+// $NodeData: the solution file a solver would write.
+std::string solution(const std::string& name) {
+  const std::string mesh = temp(name + ".msh");
+  Result r = run("mesh " AFTMESH_CASES "/square/domain.json --size 0.05 -o " + mesh);
+  EXPECT_EQ(r.code, 0) << r.err;
+  // The field as a Gmsh 4.1 $NodeData section appended to the ASCII file.
+  std::string text = slurp(mesh);
+  const std::size_t nodes = text.find("$Nodes\n");
+  std::istringstream in(text.substr(nodes + 7));
+  std::size_t blocks = 0, count = 0, lo = 0, hi = 0;
+  in >> blocks >> count >> lo >> hi;
+  std::vector<std::size_t> tags;
+  std::vector<double> value;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    int dim = 0, entity = 0, parametric = 0;
+    std::size_t n = 0;
+    in >> dim >> entity >> parametric >> n;
+    std::vector<std::size_t> block_tags(n);
+    for (auto& t : block_tags) in >> t;
+    for (std::size_t i = 0; i < n; ++i) {
+      double x = 0, y = 0, z = 0;
+      in >> x >> y >> z;
+      tags.push_back(block_tags[i]);
+      value.push_back(std::tanh(20 * (x + 0.5 * y - 0.7)));
+    }
+  }
+  std::ofstream out(mesh, std::ios::app);
+  out.precision(17);
+  out << "$NodeData\n1\n\"u\"\n1\n0\n3\n0\n1\n" << tags.size() << "\n";
+  for (std::size_t i = 0; i < tags.size(); ++i) out << tags[i] << " " << value[i] << "\n";
+  out << "$EndNodeData\n";
+  return mesh;
+}
+
+TEST(RemeshCmd, AdaptsASolutionAndCarriesItsFields) {
+  const std::string sol = solution("tanh"), out = temp("adapted.h5"), json = temp("report.json");
+  const Result r = run("remesh " + sol + " --field u --complexity 1500 --hmin 1e-4 -o " + out +
+                       " --json " + json);
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* line : {"old: ", "new: ", "time (s): metric", "conformity (in the metric"})
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << " in:\n" << r.out;
+  const nlohmann::json j = nlohmann::json::parse(slurp(json));
+  EXPECT_GT(j["new"]["vertices"].get<int>(), 700);
+  EXPECT_LT(j["new"]["vertices"].get<int>(), 3000);
+  EXPECT_GT(j["conformity"]["in_range_fraction"].get<double>(), 0.9);
+  // The new file holds the transferred field and the metric.
+  const Result listed = run("convert " + out + " " + temp("adapted.vtu"));
+  ASSERT_EQ(listed.code, 0) << listed.err;
+  const std::string vtu = slurp(temp("adapted.vtu"));
+  EXPECT_NE(vtu.find("Name=\"u\""), std::string::npos);
+  EXPECT_NE(vtu.find("Name=\"metric\""), std::string::npos);
+}
+
+TEST(RemeshCmd, UsesAMetricFileFromAftmeshMetric) {
+  const std::string sol = solution("tanh_metric"), metric = temp("metric.h5"),
+                    out = temp("from_metric.mesh");
+  Result r = run("metric " + sol + " --field u --complexity 1000 -o " + metric);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("remesh " + sol + " --metric " + metric + " -o " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("conformity"), std::string::npos);
+  // A metric file without a metric.
+  r = run("remesh " + sol + " --metric " + sol + " -o " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("no vertex field 'metric'"), std::string::npos) << r.err;
+}
+
+TEST(RemeshCmd, AnalyticMetricPasses) {
+  const std::string sol = solution("analytic"), out = temp("linear2d.h5");
+  const Result r = run("remesh " + sol + " --metric-analytic linear2d --passes 3 -o " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("pass 3:"), std::string::npos);
+  EXPECT_NE(r.out.find("conformity (the analytic metric linear2d)"), std::string::npos) << r.out;
+}
+
+TEST(RemeshCmd, BadInputIsOneLineAndExit2) {
+  const std::string sol = solution("bad"), out = temp("never.h5");
+  for (const std::string& args :
+       {"remesh " + sol + " --complexity 100 -o " + out,               // no field, no metric
+        "remesh " + sol + " --field u -o " + out,                      // no target
+        "remesh " + sol + " --field nope --complexity 100 -o " + out,  // no such field
+        "remesh " + sol + " --metric-analytic polar9 -o " + out,       // unknown metric
+        "remesh " + temp("missing.h5") + " --field u --complexity 100 -o " + out,
+        "remesh " + sol + " --field u --complexity 100 -o " + temp("x.unknown")}) {
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_TRUE(one_line(r.err)) << args << "\n" << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+}  // namespace
