@@ -15,60 +15,24 @@
 
 #include "commands.hpp"
 #include "convert.hpp"
+#include "metric_options.hpp"
 #include "progress.hpp"
 
 namespace aftmesh::cli {
 namespace {
 
-struct MetricCommandOptions {
-  std::string solution, output, norm = "2", recovery = "lsq";
+struct MetricCommandOptions : MetricCliOptions {
+  std::string solution, output;
   std::vector<std::string> fields;
   double complexity = 0, error = 0;
-  double h_min = 0, h_max = 0, max_aspect = 1e6;
-  double gradation = 0;
-  bool smooth = false;
 };
-
-double parse_norm(const std::string& s) {
-  if (s == "inf" || s == "infinity") return std::numeric_limits<double>::infinity();
-  try {
-    std::size_t used = 0;
-    const double p = std::stod(s, &used);
-    if (used == s.size() && p >= 1 && std::isfinite(p)) return p;
-  } catch (const std::exception&) {
-  }
-  throw InputError("--norm", "", "'" + s + "' is not a norm: 1, 2, any p >= 1, or inf");
-}
-
-// The domain's extent: the default h_max (no element larger than the domain) and h_min.
-template <int Dim>
-double diameter(const SimplexMesh<Dim>& mesh) {
-  Vector<Dim> lo = Vector<Dim>::Constant(std::numeric_limits<double>::max()), hi = -lo;
-  for (Id v = 0; v < mesh.num_verts(); ++v) {
-    lo = lo.cwiseMin(mesh.point(v));
-    hi = hi.cwiseMax(mesh.point(v));
-  }
-  return mesh.num_verts() > 0 ? (hi - lo).norm() : 1.0;
-}
 
 template <int Dim>
 int run_metric(const MetricCommandOptions& o, SimplexMesh<Dim> mesh) {
-  SolutionMetricOptions s;
+  SolutionMetricOptions s = solution_metric_options(o, diameter(mesh));
   s.fields = o.fields;
-  s.recovery = o.recovery == "l2" ? RecoveryMethod::double_l2 : RecoveryMethod::least_squares;
-  s.lp.p = parse_norm(o.norm);
   s.lp.complexity = o.complexity;
   s.lp.error = o.error;
-  const double d = diameter(mesh);
-  s.lp.h_max = o.h_max > 0 ? o.h_max : d;
-  s.lp.h_min = o.h_min > 0 ? o.h_min : d * 1e-7;
-  s.lp.max_aspect = o.max_aspect;
-  if (s.lp.h_min > s.lp.h_max)
-    throw InputError(
-        "--hmin", "",
-        "h_min " + std::to_string(s.lp.h_min) + " is above h_max " + std::to_string(s.lp.h_max));
-  if (o.gradation > 0) s.gradation = o.gradation;
-  s.smooth = o.smooth;
 
   SolutionMetricReport r;
   std::vector<Matrix<Dim>> metric;
@@ -155,22 +119,7 @@ void add_metric_command(CLI::App& app, Run& run) {
                                 "Target Lp interpolation error, relative to each field's range")
                     ->check(CLI::PositiveNumber);
   complexity->excludes(error);
-  cmd->add_option("--norm", o->norm, "The Lp norm of the error: 1, 2 (default) or inf");
-  cmd->add_option("--hmin", o->h_min, "Smallest size (default: 1e-7 x the domain's diameter)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--hmax", o->h_max, "Largest size (default: the domain's diameter)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--max-aspect", o->max_aspect, "Largest aspect ratio (default 1e6)")
-      ->check(CLI::Range(1.0, 1e12));
-  cmd->add_option("--gradation", o->gradation,
-                  "Bound the size growth per unit metric length by this factor (e.g. 1.5)")
-      ->check(CLI::Range(1.0, 1e6));
-  cmd->add_flag("--smooth", o->smooth,
-                "Fit a smoothed log-metric field with Ceres before the gradation");
-  cmd->add_option("--recovery", o->recovery,
-                  "Hessian recovery: lsq (quadratic patch fit, default) or l2 (double L2 "
-                  "projection)")
-      ->check(CLI::IsMember({"lsq", "l2"}));
+  add_metric_options(cmd, *o);
   cmd->add_option("-o,--output", o->output,
                   "Output: the mesh with the vertex fields metric, spacings, directions")
       ->required();
