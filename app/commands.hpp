@@ -16,5 +16,6 @@ void add_plot_command(CLI::App& app, Run& run);
 void add_convert_command(CLI::App& app, Run& run);  // convert.cpp
 void add_inspect_command(CLI::App& app, Run& run);  // inspect.cpp
 void add_metric_command(CLI::App& app, Run& run);   // metric_cmd.cpp
+void add_adapt_command(CLI::App& app, Run& run);    // adapt_cmd.cpp
 
 }  // namespace aftmesh::cli

@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   aftmesh::cli::add_plot_command(app, run);
   aftmesh::cli::add_convert_command(app, run);
   aftmesh::cli::add_metric_command(app, run);
+  aftmesh::cli::add_adapt_command(app, run);
   aftmesh::cli::add_inspect_command(app, run);
 
   // CLI11 would call an unknown command "an extra argument"; name it instead.

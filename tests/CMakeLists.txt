@@ -168,6 +168,13 @@ target_compile_definitions(cli_tests PRIVATE AFTMESH_EXECUTABLE="$<TARGET_FILE:a
   AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
 aftmesh_set_warnings(cli_tests)
 add_dependencies(cli_tests aftmesh)
+# aftmesh adapt runs fake_solver, a stand-in for a solver that reads a mesh, writes a solution.
+add_executable(fake_solver app/fake_solver.cpp)
+target_link_libraries(fake_solver PRIVATE aftmesh::solver_io)
+aftmesh_set_warnings(fake_solver)
+target_sources(cli_tests PRIVATE app/adapt_test.cpp)
+target_compile_definitions(cli_tests PRIVATE AFTMESH_FAKE_SOLVER="$<TARGET_FILE:fake_solver>")
+add_dependencies(cli_tests fake_solver)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
 
 # The stress suite (#11): random domains, size fields and solutions, each run in a child

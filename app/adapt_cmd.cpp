@@ -1,0 +1,567 @@
+// aftmesh adapt --solver 'COMMAND {mesh} {solution}' --initial MESH --iterations K
+//               --complexity N[,N2,...] --field NAME[,NAME...] -o DIR [metric options] (#7.4)
+//
+// The adaptive loop with an external solver, through files. Iteration i, in DIR/iter-NN:
+//   mesh.EXT      the mesh the solver gets: iteration 0 the initial mesh, then the mesh made at
+//                 the end of the previous iteration, with that iteration's fields transferred
+//   solver.log    the solver's stdout and stderr (/bin/sh -c COMMAND, {mesh} and {solution}
+//                 replaced by the quoted paths of mesh.EXT and solution.EXT)
+//   solution.EXT  what the solver wrote; unless i is the last iteration, the fields' metric of
+//                 complexity N_i (the list's i-th, its last repeated) remeshes it to
+//                 DIR/iter-(NN+1)/mesh.EXT
+//   report.json   written last: an iteration is complete when its report is there, which is
+//                 what --resume looks for
+// At the end DIR/summary.txt (also printed) and DIR/convergence.png. A failing solver stops the
+// loop with its exit code and the tail of its log; the earlier iterations stay as they are.
+#include <aftmesh/core/error.hpp>
+#include <aftmesh/remesh/remesh.hpp>
+#include <aftmesh/remesh/transfer.hpp>
+#include <aftmesh/solver_io/atomic_file.hpp>
+#include <aftmesh/solver_io/mesh_file.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "commands.hpp"
+#include "convert.hpp"
+#include "external_command.hpp"
+#include "json_output.hpp"
+#include "line_plot.hpp"
+#include "metric_options.hpp"
+#include "progress.hpp"
+
+namespace aftmesh::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct AdaptOptions : MetricCliOptions {
+  std::string solver, initial, output, format = "xdmf", transfer = "linear";
+  int iterations = 0;
+  std::vector<double> complexity;
+  std::vector<std::string> fields;
+  bool resume = false;
+};
+
+// The files of one iteration.
+struct IterationFiles {
+  std::string name;  // "iter-01"
+  fs::path dir;
+  std::string mesh, solution, log, report;
+};
+
+class Layout {
+ public:
+  Layout(const std::string& root, const std::string& extension) : root_(root), ext_(extension) {}
+  IterationFiles at(int i) const {
+    char name[32];
+    std::snprintf(name, sizeof name, "iter-%02d", i);
+    IterationFiles f{name, root_ / name, "", "", "", ""};
+    f.mesh = (f.dir / ("mesh" + ext_)).string();
+    f.solution = (f.dir / ("solution" + ext_)).string();
+    f.log = (f.dir / "solver.log").string();
+    f.report = (f.dir / "report.json").string();
+    return f;
+  }
+  bool complete(int i) const { return fs::exists(at(i).report); }
+  std::string file(const std::string& name) const { return (root_ / name).string(); }
+  const fs::path& root() const { return root_; }
+
+ private:
+  fs::path root_;
+  std::string ext_;
+};
+
+// The complexity of the remesh that iteration i makes.
+double complexity_at(const AdaptOptions& o, int i) {
+  return o.complexity[std::min<std::size_t>(std::size_t(i), o.complexity.size() - 1)];
+}
+
+// ".xdmf" from "xdmf" or ".xdmf"; InputError unless aftmesh reads and writes it.
+std::string solver_extension(const std::string& format) {
+  const std::string ext = format.empty() || format[0] == '.' ? format : "." + format;
+  const FormatAbilities* a = nullptr;
+  try {
+    a = &abilities("mesh" + ext);
+  } catch (const InputError&) {
+  }
+  if (!a || !a->read || !a->write)
+    throw InputError("--format", "",
+                     "'" + format +
+                         "' is not a format aftmesh both reads and writes (xdmf, h5, msh, "
+                         "mesh, cgns)");
+  return ext;
+}
+
+Mesh2 read_2d(const std::string& path) {
+  if (!fs::exists(path)) throw InputError(path, "", "no such file");
+  AnyMesh any;
+  {
+    Progress progress("reading " + path);
+    any = read_mesh(path);
+  }
+  if (!std::holds_alternative<Mesh2>(any))
+    throw InputError(path, "", "a 3D mesh: aftmesh adapt remeshes 2D meshes only");
+  return std::get<Mesh2>(std::move(any));
+}
+
+// Writes what the format holds (warnings on stderr; the notes every iteration would repeat are
+// left out).
+void write_for_solver(const std::string& path, Mesh2 mesh) {
+  AnyMesh any = std::move(mesh);
+  for (const std::string& line : keep_what_format_holds(any, path))
+    if (line.rfind("note: ", 0) != 0)
+      std::fprintf(stderr, "aftmesh: warning: %s: %s\n", path.c_str(), line.c_str());
+  Progress progress("writing " + path);
+  write_mesh(path, std::get<Mesh2>(any));
+}
+
+// Every adapted field is a scalar vertex field of the solution.
+void check_fields(const Mesh2& solution, const std::vector<std::string>& fields,
+                  const std::string& path) {
+  for (const std::string& name : fields) {
+    const Field* f = solution.vert_field(name);
+    if (f && f->components == 1) continue;
+    std::string there;
+    for (const Field& g : solution.vert_fields) there += (there.empty() ? "" : ", ") + g.name;
+    if (f)
+      throw InputError(path, "field " + name,
+                       "not a scalar field (" + std::to_string(f->components) +
+                           " components): --field names scalar vertex fields");
+    throw InputError(path, "field " + name,
+                     "no such vertex field in what the solver wrote; the file's vertex fields "
+                     "are: " +
+                         (there.empty() ? std::string("none") : there));
+  }
+}
+
+json counts(const Mesh2& mesh) {
+  return {{"vertices", mesh.num_verts()},
+          {"triangles", mesh.num_cells()},
+          {"boundary_sides", mesh.num_facets()}};
+}
+
+// Each vertex's share of the area: a third of each of its triangles.
+std::vector<double> vertex_areas(const Mesh2& mesh) {
+  std::vector<double> area(mesh.num_verts(), 0.0);
+  for (Id c = 0; c < mesh.num_cells(); ++c) {
+    const auto v = mesh.cell(c);
+    const Eigen::Vector2d a = mesh.point(v[1]) - mesh.point(v[0]);
+    const Eigen::Vector2d b = mesh.point(v[2]) - mesh.point(v[0]);
+    const double third = std::abs(a.x() * b.y() - a.y() * b.x()) / 6;
+    for (Id w : v) area[w] += third;
+  }
+  return area;
+}
+
+// The change of each field from `previous` (transferred onto the vertices of `current`) to
+// `current`: the area-weighted L2 norm and the largest value of the difference, both divided by
+// the field's range on `current` (by 1 when it is constant).
+json field_change(const Mesh2& previous, const std::string& previous_source, const Mesh2& current,
+                  const std::vector<std::string>& fields, TransferMode mode) {
+  Mesh2 carried;  // the geometry of `current` only
+  carried.coords = current.coords;
+  carried.cell2vert = current.cell2vert;
+  carried.facet2vert = current.facet2vert;
+  carried.facet_marker = current.facet_marker;
+  transfer_fields(previous, carried, mode, fields, previous_source);
+  const std::vector<double> area = vertex_areas(current);
+  double total_area = 0;
+  for (double a : area) total_area += a;
+  json change = json::object();
+  for (const std::string& name : fields) {
+    const std::vector<double>& now = current.vert_field(name)->values;
+    const std::vector<double>& before = carried.vert_field(name)->values;
+    const auto [lo, hi] = std::minmax_element(now.begin(), now.end());
+    const double range = now.empty() ? 0 : *hi - *lo, scale = range > 0 ? range : 1;
+    double sum = 0, largest = 0;
+    for (std::size_t v = 0; v < now.size(); ++v) {
+      const double d = now[v] - before[v];
+      sum += area[v] * d * d;
+      largest = std::max(largest, std::abs(d));
+    }
+    const double l2 = total_area > 0 ? std::sqrt(sum / total_area) : 0;
+    change[name] = {
+        {"relative_l2", l2 / scale}, {"relative_linf", largest / scale}, {"range", range}};
+  }
+  return change;
+}
+
+json conformity_json(const MetricConformity& c) {
+  return {{"edges", c.edges},
+          {"edges_in_range", c.edges_in_range},
+          {"in_range_fraction", c.in_range_fraction()},
+          {"length", {{"min", c.min_length}, {"mean", c.mean_length}, {"max", c.max_length}}},
+          {"quality", {{"min", c.min_quality}, {"mean", c.mean_quality}}},
+          {"cells_below_half", c.below_half}};
+}
+
+// The solution's metric of the given complexity, the solution remeshed to it with its fields
+// transferred, written to `next.mesh`; the remesh's report as JSON.
+json remesh_to_next(const Mesh2& solution, const std::string& source, const AdaptOptions& o,
+                    double complexity, const IterationFiles& next) {
+  SolutionMetricOptions metric = solution_metric_options(o, diameter(solution));
+  metric.fields = o.fields;
+  metric.lp.complexity = complexity;
+  RemeshOptions options;
+  options.transfer = o.transfer == "bounded" ? TransferMode::bounded : TransferMode::linear;
+  SolutionMetricReport metric_report;
+  const auto start = std::chrono::steady_clock::now();
+  RemeshResult<2> result = [&] {
+    Progress progress("remeshing " + source);
+    return adapt_to_solution<2>(solution, metric, options, source, &metric_report);
+  }();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const RemeshReport& r = result.report;
+  for (const std::string& w : r.warnings)
+    std::fprintf(stderr, "aftmesh: warning: %s: %s\n", source.c_str(), w.c_str());
+  fs::create_directories(next.dir);
+  write_for_solver(next.mesh, std::move(result.mesh));
+  json fields = json::array();
+  for (const SolutionMetricReport::FieldInfo& f : metric_report.fields)
+    fields.push_back({{"name", f.name}, {"min", f.min}, {"max", f.max}, {"constant", f.constant}});
+  return {
+      {"complexity", complexity},
+      {"mesh", (fs::path("..") / next.name / fs::path(next.mesh).filename()).string()},
+      {"old", {{"vertices", r.old_vertices}, {"triangles", r.old_cells}}},
+      {"new",
+       {{"vertices", r.new_vertices},
+        {"triangles", r.new_cells},
+        {"boundary_sides", r.boundary_sides},
+        {"fixed_points", r.fixed_points}}},
+      {"metric", {{"predicted_vertices", metric_report.complexity}, {"fields", fields}}},
+      {"seconds",
+       {{"metric", r.seconds_metric},
+        {"background", r.seconds_background},
+        {"boundary", r.seconds_boundary},
+        {"generation", r.seconds_generation},
+        {"improvement", r.seconds_improvement},
+        {"transfer", r.seconds_transfer},
+        {"conformity", r.seconds_conformity},
+        {"total", seconds}}},
+      {"operations",
+       {{"swaps", r.swaps}, {"moves", r.moves}, {"splits", r.splits}, {"collapses", r.collapses}}},
+      {"conformity", conformity_json(r.conformity)},
+      {"warnings", r.warnings}};
+}
+
+// What a later iteration's report says of the mesh it was given: the remesh that made it.
+json made_by(const json& remesh, const std::string& from) {
+  return {{"solution", from},
+          {"complexity", remesh["complexity"]},
+          {"seconds", remesh["seconds"]["total"]},
+          {"conformity", remesh["conformity"]}};
+}
+
+json read_json(const std::string& path) {
+  std::ifstream in(path);
+  json j = json::parse(in, nullptr, false);
+  if (j.is_discarded()) throw InputError(path, "", "not a JSON report of aftmesh adapt");
+  return j;
+}
+
+std::string format(const char* spec, double x) {
+  char s[64];
+  std::snprintf(s, sizeof s, spec, x);
+  return s;
+}
+
+// The one line printed when an iteration is complete.
+void print_status(int i, const json& report) {
+  const json& mesh = report["mesh"];
+  std::printf("iteration %02d: %d vertices, %d triangles; solver %.2f s", i,
+              mesh["vertices"].get<int>(), mesh["triangles"].get<int>(),
+              report["solver"]["seconds"].get<double>());
+  for (const auto& [name, c] : report["field_change"].items())
+    std::printf("; change of %s %.3g (L2), %.3g (max)", name.c_str(),
+                c["relative_l2"].get<double>(), c["relative_linf"].get<double>());
+  const json& r = report["remesh"];
+  if (!r.is_null())
+    std::printf("; remeshed for N = %.0f: %d vertices, %.1f%% of edges in range, %.2f s",
+                r["complexity"].get<double>(), r["new"]["vertices"].get<int>(),
+                100 * r["conformity"]["in_range_fraction"].get<double>(),
+                r["seconds"]["total"].get<double>());
+  std::printf("\n");
+  std::fflush(stdout);
+}
+
+// The table of summary.txt, one row per complete iteration, columns right-aligned.
+std::string summary_table(const std::vector<json>& reports,
+                          const std::vector<std::string>& fields) {
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> head = {"iteration",      "vertices",    "triangles",   "target N",
+                                   "edges in range", "min quality", "mean quality"};
+  for (const std::string& f : fields) head.push_back("change " + f);
+  head.insert(head.end(), {"solver s", "remesh s"});
+  rows.push_back(head);
+  for (const json& r : reports) {
+    std::vector<std::string> row;
+    const json& mesh = r["mesh"];
+    const json& by = mesh["made_by"];
+    row.push_back(format("%02.0f", r["iteration"].get<double>()));
+    row.push_back(std::to_string(mesh["vertices"].get<long>()));
+    row.push_back(std::to_string(mesh["triangles"].get<long>()));
+    if (by.is_null()) {
+      row.insert(row.end(), {"-", "-", "-", "-"});
+    } else {
+      row.push_back(format("%.0f", by["complexity"].get<double>()));
+      row.push_back(format("%.1f %%", 100 * by["conformity"]["in_range_fraction"].get<double>()));
+      row.push_back(format("%.3f", by["conformity"]["quality"]["min"].get<double>()));
+      row.push_back(format("%.3f", by["conformity"]["quality"]["mean"].get<double>()));
+    }
+    for (const std::string& f : fields) {
+      const json& c = r["field_change"];
+      row.push_back(c.contains(f) ? format("%.3e", c[f]["relative_l2"].get<double>()) : "-");
+    }
+    row.push_back(format("%.2f", r["solver"]["seconds"].get<double>()));
+    row.push_back(by.is_null() ? "-" : format("%.2f", by["seconds"].get<double>()));
+    rows.push_back(row);
+  }
+  std::vector<std::size_t> width(head.size(), 0);
+  for (const auto& row : rows)
+    for (std::size_t k = 0; k < row.size(); ++k) width[k] = std::max(width[k], row[k].size());
+  std::string table;
+  for (const auto& row : rows) {
+    for (std::size_t k = 0; k < row.size(); ++k)
+      table += std::string(width[k] - row[k].size() + (k ? 2 : 0), ' ') + row[k];
+    table += "\n";
+  }
+  return table;
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  AtomicFile file(path);
+  {
+    std::ofstream out(file.temp_path());
+    out << text;
+    out.close();
+    if (!out) throw WorkError(path + ": cannot write the file");
+  }
+  file.commit();
+}
+
+// The history as pictures: the fields' change per iteration and the mesh size, log scales.
+void plot_convergence(const std::vector<json>& reports, const std::vector<std::string>& fields,
+                      const std::string& path) {
+  LineChart change, size;
+  change.title = "Change of the fields from the previous iteration";
+  change.y_label = "relative to the field's range";
+  size.title = "Mesh size";
+  size.y_label = "vertices";
+  for (LineChart* chart : {&change, &size}) {
+    chart->x_label = "iteration";
+    chart->log_y = chart->integer_x = true;
+    chart->x_min = 0;
+    chart->x_max = std::max(1.0, double(reports.size()) - 1);
+  }
+  for (const std::string& f : fields) {
+    LineSeries l2{f + ": L2 (area-weighted)", {}, {}, false};
+    LineSeries linf{f + ": max", {}, {}, true};
+    for (const json& r : reports)
+      if (r["field_change"].contains(f)) {
+        const double i = r["iteration"].get<double>();
+        l2.x.push_back(i);
+        l2.y.push_back(r["field_change"][f]["relative_l2"].get<double>());
+        linf.x.push_back(i);
+        linf.y.push_back(r["field_change"][f]["relative_linf"].get<double>());
+      }
+    change.series.push_back(std::move(l2));
+    change.series.push_back(std::move(linf));
+  }
+  LineSeries vertices{"vertices", {}, {}, false}, target{"target N", {}, {}, true};
+  for (const json& r : reports) {
+    const double i = r["iteration"].get<double>();
+    vertices.x.push_back(i);
+    vertices.y.push_back(r["mesh"]["vertices"].get<double>());
+    if (!r["mesh"]["made_by"].is_null()) {
+      target.x.push_back(i);
+      target.y.push_back(r["mesh"]["made_by"]["complexity"].get<double>());
+    }
+  }
+  size.series = {std::move(vertices), std::move(target)};
+  plot_line_charts({change, size}, path, "aftmesh adapt: convergence");
+}
+
+// The error of a failed solver run, and the tail of its log; the exit code to return.
+int solver_failed(int i, int exit_code, bool wrote_solution, const IterationFiles& files) {
+  std::fprintf(stderr, "aftmesh: error: solver failed at iteration %d (exit code %d", i, exit_code);
+  if (exit_code == 0 && !wrote_solution)
+    std::fprintf(stderr, ", no %s written", files.solution.c_str());
+  std::fprintf(stderr, "); last lines of %s:\n", files.log.c_str());
+  const std::vector<std::string> tail = last_lines(files.log, 20);
+  for (const std::string& line : tail) std::fprintf(stderr, "%s\n", line.c_str());
+  if (tail.empty()) std::fprintf(stderr, "(the log is empty)\n");
+  return exit_code != 0 ? exit_code : 1;
+}
+
+void check_options(const AdaptOptions& o) {
+  for (const char* key : {"{mesh}", "{solution}"})
+    if (o.solver.find(key) == std::string::npos)
+      throw InputError("--solver", "",
+                       std::string("the command has no ") + key +
+                           ": it must name the mesh to read as {mesh} and the solution to "
+                           "write as {solution} (got '" +
+                           o.solver + "')");
+  if (o.iterations < 1)
+    throw InputError("--iterations", "",
+                     "K must be at least 1 (got " + std::to_string(o.iterations) + ")");
+  parse_norm(o.norm);
+  if (fs::exists(o.output) && !fs::is_directory(o.output))
+    throw InputError(o.output, "", "not a folder: -o names the folder of the iterations");
+  if (!o.resume && fs::exists(o.output) && !fs::is_empty(o.output))
+    throw InputError(o.output, "",
+                     "the folder exists and is not empty: use --resume to continue its "
+                     "iterations, or give another folder");
+}
+
+int run_adapt(const AdaptOptions& o) {
+  check_options(o);
+  const Layout layout(o.output, solver_extension(o.format));
+  const TransferMode mode = o.transfer == "bounded" ? TransferMode::bounded : TransferMode::linear;
+  const int K = o.iterations;
+  int start = 0;
+  if (o.resume)
+    while (start < K && layout.complete(start)) ++start;
+
+  // What the first iteration to run starts from.
+  Mesh2 initial, previous_solution;
+  json previous_report, made;
+  if (start == 0) {
+    initial = read_2d(o.initial);  // before DIR is made: a bad mesh leaves nothing behind
+  } else if (start < K) {
+    const IterationFiles last = layout.at(start - 1), next = layout.at(start);
+    std::printf("resuming %s at iteration %02d (%d complete)\n", o.output.c_str(), start, start);
+    previous_solution = read_2d(last.solution);
+    previous_report = read_json(last.report);
+    if (previous_report["remesh"].is_null() || !fs::exists(next.mesh)) {
+      // The run stopped after its last iteration (a smaller K): its remesh is still to do.
+      previous_report["remesh"] =
+          remesh_to_next(previous_solution, last.solution, o, complexity_at(o, start - 1), next);
+      write_json(last.report, previous_report);
+    }
+  }
+  fs::create_directories(layout.root());
+
+  for (int i = start; i < K; ++i) {
+    const IterationFiles files = layout.at(i);
+    fs::create_directories(files.dir);
+    fs::remove(files.report);    // a report left by an earlier run is not this run's
+    fs::remove(files.solution);  // nor is its solution
+    json report = {{"iteration", i}};
+    if (i == 0) {
+      report["mesh"] = counts(initial);
+      report["mesh"]["made_by"] = nullptr;
+      report["mesh"]["initial"] = o.initial;
+      write_for_solver(files.mesh, std::move(initial));
+    } else {
+      const json& r = previous_report["remesh"];
+      report["mesh"] = {{"vertices", r["new"]["vertices"]},
+                        {"triangles", r["new"]["triangles"]},
+                        {"boundary_sides", r["new"]["boundary_sides"]},
+                        {"made_by", made_by(r, "../" + layout.at(i - 1).name + "/" +
+                                                   fs::path(files.solution).filename().string())}};
+    }
+    report["mesh"]["file"] = fs::path(files.mesh).filename().string();
+
+    const std::string command =
+        replace_all(replace_all(o.solver, "{mesh}", shell_quote(files.mesh)), "{solution}",
+                    shell_quote(files.solution));
+    const CommandResult run = run_logged(command, files.log);
+    const bool wrote = fs::exists(files.solution);
+    if (run.exit_code != 0 || !wrote) return solver_failed(i, run.exit_code, wrote, files);
+    report["solver"] = {{"command", command},
+                        {"exit_code", run.exit_code},
+                        {"seconds", run.seconds},
+                        {"log", "solver.log"}};
+
+    Mesh2 solution = read_2d(files.solution);
+    check_fields(solution, o.fields, files.solution);
+    report["solution"] = {{"file", fs::path(files.solution).filename().string()},
+                          {"vertices", solution.num_verts()},
+                          {"triangles", solution.num_cells()}};
+    report["field_change"] = json::object();
+    if (i > 0) {
+      report["field_change"] =
+          field_change(previous_solution, layout.at(i - 1).solution, solution, o.fields, mode);
+      report["field_change_against"] = "the solution of " + layout.at(i - 1).name +
+                                       " transferred onto this one's vertices (" + o.transfer + ")";
+    }
+    report["remesh"] = nullptr;
+    if (i + 1 < K)
+      report["remesh"] =
+          remesh_to_next(solution, files.solution, o, complexity_at(o, i), layout.at(i + 1));
+    write_json(files.report, report);
+    print_status(i, report);
+    previous_solution = std::move(solution);
+    previous_report = std::move(report);
+  }
+  if (start >= K) std::printf("%s: all %d iterations are complete\n", o.output.c_str(), K);
+
+  std::vector<json> reports;
+  for (int i = 0; i < K; ++i) reports.push_back(read_json(layout.at(i).report));
+  std::string summary = "aftmesh adapt: " + std::to_string(K) + " iterations in " + o.output +
+                        "\nsolver: " + o.solver + "\n\n" + summary_table(reports, o.fields) +
+                        "\ntarget N, edges in range (metric length in [1/sqrt2, sqrt2]) and "
+                        "quality in the metric: of the remesh that made the iteration's mesh;\n"
+                        "change: area-weighted L2 norm of the field minus the previous "
+                        "iteration's, transferred, relative to the field's range.\n";
+  write_text(layout.file("summary.txt"), summary);
+  std::printf("\n%s", summary.c_str());
+  plot_convergence(reports, o.fields, layout.file("convergence.png"));
+  std::printf("summary: %s, plot: %s\n", layout.file("summary.txt").c_str(),
+              layout.file("convergence.png").c_str());
+  return 0;
+}
+
+}  // namespace
+
+void add_adapt_command(CLI::App& app, Run& run) {
+  auto o = std::make_shared<AdaptOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "adapt",
+      "The adaptive loop with an external solver: solve, remesh to the solution, repeat (2D)");
+  cmd->add_option("--solver", o->solver,
+                  "The solver, run by /bin/sh -c: {mesh} and {solution} are replaced by the "
+                  "quoted paths of the mesh it reads and the solution it writes")
+      ->required();
+  cmd->add_option("--initial", o->initial, "The mesh of the first iteration")->required();
+  cmd->add_option("--iterations", o->iterations, "K, the number of solver runs")->required();
+  cmd->add_option("--complexity", o->complexity,
+                  "Target complexity of each remesh: N[,N2,...], one per iteration, the last "
+                  "repeated")
+      ->required()
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--field", o->fields, "Scalar vertex field(s) to adapt to: NAME[,NAME...]")
+      ->required()
+      ->delimiter(',');
+  add_metric_options(cmd, *o);
+  cmd->add_option("--format", o->format,
+                  "The file format the solver reads and writes: xdmf (default), h5, msh, mesh "
+                  "or cgns");
+  cmd->add_option("--transfer", o->transfer,
+                  "Field transfer onto the new mesh: linear (default) or bounded (no new "
+                  "extrema)")
+      ->check(CLI::IsMember({"linear", "bounded"}));
+  cmd->add_flag("--resume", o->resume,
+                "Continue from the last complete iteration in DIR (one with its report.json)");
+  cmd->add_option("-o,--output", o->output,
+                  "DIR, the folder of the iterations (iter-00, iter-01, ...), the summary and the "
+                  "plot")
+      ->required();
+  cmd->callback([o, &run] { run = [o] { return run_adapt(*o); }; });
+}
+
+}  // namespace aftmesh::cli

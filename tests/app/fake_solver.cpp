@@ -1,0 +1,48 @@
+// A stand-in solver for the tests of `aftmesh adapt`: reads MESH, writes SOLUTION, the mesh
+// with one vertex field u = tanh(50 (y - 0.5 - 0.25 sin(2 pi x))), the curved front of #6, and
+// prints a few lines of "progress" as solvers do.
+//
+//   fake_solver MESH SOLUTION [CODE [MATCH]]
+//
+// With CODE it fails instead: it prints 30 numbered lines, writes nothing and exits with CODE,
+// when MESH contains MATCH (always, without MATCH).
+#include <aftmesh/solver_io/mesh_file.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <variant>
+
+int main(int argc, char** argv) {
+  if (argc < 3 || argc > 5) {
+    std::fprintf(stderr, "usage: fake_solver MESH SOLUTION [CODE [MATCH]]\n");
+    return 64;
+  }
+  const std::string mesh_path = argv[1], solution_path = argv[2];
+  if (argc >= 4 && (argc == 4 || mesh_path.find(argv[4]) != std::string::npos)) {
+    for (int k = 1; k <= 30; ++k) std::printf("fake solver: step %d: residual %g\n", k, 1.0 / k);
+    std::fflush(stdout);  // the log keeps the order of the lines
+    std::fprintf(stderr, "fake solver: diverged on %s\n", mesh_path.c_str());
+    return std::atoi(argv[3]);
+  }
+  try {
+    aftmesh::Mesh2 mesh = std::get<aftmesh::Mesh2>(aftmesh::read_mesh(mesh_path));
+    std::printf("fake solver: %u vertices, %u triangles\n", unsigned(mesh.num_verts()),
+                unsigned(mesh.num_cells()));
+    aftmesh::Field u{"u", aftmesh::FieldKind::scalar, 1, {}};
+    for (aftmesh::Id v = 0; v < mesh.num_verts(); ++v) {
+      const double x = mesh.point(v).x(), y = mesh.point(v).y();
+      u.values.push_back(std::tanh(50 * (y - 0.5 - 0.25 * std::sin(2 * M_PI * x))));
+    }
+    mesh.vert_fields = {u};  // a solver writes its own fields, not the ones it was given
+    mesh.cell_fields.clear();
+    aftmesh::write_mesh(solution_path, mesh);
+    std::printf("fake solver: wrote %s\n", solution_path.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fake solver: %s\n", e.what());
+    return 70;
+  }
+  return 0;
+}
