@@ -2,7 +2,8 @@
 add_executable(aftmesh main.cpp canvas.cpp commands.cpp histogram.cpp plot.cpp progress.cpp)
 target_sources(aftmesh PRIVATE json_output.cpp inspect.cpp inspect_picture.cpp)
 target_sources(aftmesh PRIVATE convert.cpp metric_cmd.cpp)
-target_sources(aftmesh PRIVATE adapt_cmd.cpp external_command.cpp line_plot.cpp metric_options.cpp)
+target_sources(aftmesh PRIVATE adapt_cmd.cpp adapt_summary.cpp external_command.cpp line_plot.cpp
+  metric_options.cpp)
 target_link_libraries(aftmesh PRIVATE aftmesh::remesh aftmesh::solver_io CLI11::CLI11 PkgConfig::CAIRO)
 aftmesh_set_warnings(aftmesh)
 install(TARGETS aftmesh RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

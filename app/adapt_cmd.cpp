@@ -6,8 +6,10 @@
 //                 the end of the previous iteration, with that iteration's fields transferred
 //   solver.log    the solver's stdout and stderr (/bin/sh -c COMMAND, {mesh} and {solution}
 //                 replaced by the quoted paths of mesh.EXT and solution.EXT)
-//   solution.EXT  what the solver wrote; unless i is the last iteration, the fields' metric of
-//                 complexity N_i (the list's i-th, its last repeated) remeshes it to
+//   solution.EXT  what the solver wrote. Its fields, put on mesh.EXT (so that the boundary
+//                 markers stay ours whatever the solver writes of them), give the change from
+//                 the previous iteration and, unless i is the last iteration, the metric of
+//                 complexity N_i (the list's i-th, its last repeated) that remeshes it to
 //                 DIR/iter-(NN+1)/mesh.EXT
 //   report.json   written last: an iteration is complete when its report is there, which is
 //                 what --resume looks for
@@ -16,7 +18,6 @@
 #include <aftmesh/core/error.hpp>
 #include <aftmesh/remesh/remesh.hpp>
 #include <aftmesh/remesh/transfer.hpp>
-#include <aftmesh/solver_io/atomic_file.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
 
 #include <algorithm>
@@ -32,11 +33,11 @@
 #include <variant>
 #include <vector>
 
+#include "adapt_summary.hpp"
 #include "commands.hpp"
 #include "convert.hpp"
 #include "external_command.hpp"
 #include "json_output.hpp"
-#include "line_plot.hpp"
 #include "metric_options.hpp"
 #include "progress.hpp"
 
@@ -144,6 +145,23 @@ void check_fields(const Mesh2& solution, const std::vector<std::string>& fields,
                      "are: " +
                          (there.empty() ? std::string("none") : there));
   }
+}
+
+// The solver's fields on the mesh it was given, which keeps our boundary markers whatever the
+// solver writes of them: copied when the solution has the same vertices and cells, else
+// transferred (P1, exact at vertices that coincide; solvers may renumber).
+Mesh2 on_solver_mesh(Mesh2 mesh, const Mesh2& solution, const std::string& source,
+                     bool* renumbered) {
+  mesh.vert_fields.clear();
+  mesh.cell_fields.clear();
+  *renumbered = mesh.coords != solution.coords || mesh.cell2vert != solution.cell2vert;
+  if (*renumbered) {
+    transfer_fields(solution, mesh, TransferMode::linear, {}, source);
+  } else {
+    mesh.vert_fields = solution.vert_fields;
+    mesh.cell_fields = solution.cell_fields;
+  }
+  return mesh;
 }
 
 json counts(const Mesh2& mesh) {
@@ -272,12 +290,6 @@ json read_json(const std::string& path) {
   return j;
 }
 
-std::string format(const char* spec, double x) {
-  char s[64];
-  std::snprintf(s, sizeof s, spec, x);
-  return s;
-}
-
 // The one line printed when an iteration is complete.
 void print_status(int i, const json& report) {
   const json& mesh = report["mesh"];
@@ -295,103 +307,6 @@ void print_status(int i, const json& report) {
                 r["seconds"]["total"].get<double>());
   std::printf("\n");
   std::fflush(stdout);
-}
-
-// The table of summary.txt, one row per complete iteration, columns right-aligned.
-std::string summary_table(const std::vector<json>& reports,
-                          const std::vector<std::string>& fields) {
-  std::vector<std::vector<std::string>> rows;
-  std::vector<std::string> head = {"iteration",      "vertices",    "triangles",   "target N",
-                                   "edges in range", "min quality", "mean quality"};
-  for (const std::string& f : fields) head.push_back("change " + f);
-  head.insert(head.end(), {"solver s", "remesh s"});
-  rows.push_back(head);
-  for (const json& r : reports) {
-    std::vector<std::string> row;
-    const json& mesh = r["mesh"];
-    const json& by = mesh["made_by"];
-    row.push_back(format("%02.0f", r["iteration"].get<double>()));
-    row.push_back(std::to_string(mesh["vertices"].get<long>()));
-    row.push_back(std::to_string(mesh["triangles"].get<long>()));
-    if (by.is_null()) {
-      row.insert(row.end(), {"-", "-", "-", "-"});
-    } else {
-      row.push_back(format("%.0f", by["complexity"].get<double>()));
-      row.push_back(format("%.1f %%", 100 * by["conformity"]["in_range_fraction"].get<double>()));
-      row.push_back(format("%.3f", by["conformity"]["quality"]["min"].get<double>()));
-      row.push_back(format("%.3f", by["conformity"]["quality"]["mean"].get<double>()));
-    }
-    for (const std::string& f : fields) {
-      const json& c = r["field_change"];
-      row.push_back(c.contains(f) ? format("%.3e", c[f]["relative_l2"].get<double>()) : "-");
-    }
-    row.push_back(format("%.2f", r["solver"]["seconds"].get<double>()));
-    row.push_back(by.is_null() ? "-" : format("%.2f", by["seconds"].get<double>()));
-    rows.push_back(row);
-  }
-  std::vector<std::size_t> width(head.size(), 0);
-  for (const auto& row : rows)
-    for (std::size_t k = 0; k < row.size(); ++k) width[k] = std::max(width[k], row[k].size());
-  std::string table;
-  for (const auto& row : rows) {
-    for (std::size_t k = 0; k < row.size(); ++k)
-      table += std::string(width[k] - row[k].size() + (k ? 2 : 0), ' ') + row[k];
-    table += "\n";
-  }
-  return table;
-}
-
-void write_text(const std::string& path, const std::string& text) {
-  AtomicFile file(path);
-  {
-    std::ofstream out(file.temp_path());
-    out << text;
-    out.close();
-    if (!out) throw WorkError(path + ": cannot write the file");
-  }
-  file.commit();
-}
-
-// The history as pictures: the fields' change per iteration and the mesh size, log scales.
-void plot_convergence(const std::vector<json>& reports, const std::vector<std::string>& fields,
-                      const std::string& path) {
-  LineChart change, size;
-  change.title = "Change of the fields from the previous iteration";
-  change.y_label = "relative to the field's range";
-  size.title = "Mesh size";
-  size.y_label = "vertices";
-  for (LineChart* chart : {&change, &size}) {
-    chart->x_label = "iteration";
-    chart->log_y = chart->integer_x = true;
-    chart->x_min = 0;
-    chart->x_max = std::max(1.0, double(reports.size()) - 1);
-  }
-  for (const std::string& f : fields) {
-    LineSeries l2{f + ": L2 (area-weighted)", {}, {}, false};
-    LineSeries linf{f + ": max", {}, {}, true};
-    for (const json& r : reports)
-      if (r["field_change"].contains(f)) {
-        const double i = r["iteration"].get<double>();
-        l2.x.push_back(i);
-        l2.y.push_back(r["field_change"][f]["relative_l2"].get<double>());
-        linf.x.push_back(i);
-        linf.y.push_back(r["field_change"][f]["relative_linf"].get<double>());
-      }
-    change.series.push_back(std::move(l2));
-    change.series.push_back(std::move(linf));
-  }
-  LineSeries vertices{"vertices", {}, {}, false}, target{"target N", {}, {}, true};
-  for (const json& r : reports) {
-    const double i = r["iteration"].get<double>();
-    vertices.x.push_back(i);
-    vertices.y.push_back(r["mesh"]["vertices"].get<double>());
-    if (!r["mesh"]["made_by"].is_null()) {
-      target.x.push_back(i);
-      target.y.push_back(r["mesh"]["made_by"]["complexity"].get<double>());
-    }
-  }
-  size.series = {std::move(vertices), std::move(target)};
-  plot_line_charts({change, size}, path, "aftmesh adapt: convergence");
 }
 
 // The error of a failed solver run, and the tail of its log; the exit code to return.
@@ -443,7 +358,9 @@ int run_adapt(const AdaptOptions& o) {
   } else if (start < K) {
     const IterationFiles last = layout.at(start - 1), next = layout.at(start);
     std::printf("resuming %s at iteration %02d (%d complete)\n", o.output.c_str(), start, start);
-    previous_solution = read_2d(last.solution);
+    bool renumbered = false;
+    previous_solution =
+        on_solver_mesh(read_2d(last.mesh), read_2d(last.solution), last.solution, &renumbered);
     previous_report = read_json(last.report);
     if (previous_report["remesh"].is_null() || !fs::exists(next.mesh)) {
       // The run stopped after its last iteration (a smaller K): its remesh is still to do.
@@ -486,11 +403,14 @@ int run_adapt(const AdaptOptions& o) {
                         {"seconds", run.seconds},
                         {"log", "solver.log"}};
 
-    Mesh2 solution = read_2d(files.solution);
-    check_fields(solution, o.fields, files.solution);
+    const Mesh2 written = read_2d(files.solution);
+    check_fields(written, o.fields, files.solution);
+    bool renumbered = false;
+    Mesh2 solution = on_solver_mesh(read_2d(files.mesh), written, files.solution, &renumbered);
     report["solution"] = {{"file", fs::path(files.solution).filename().string()},
-                          {"vertices", solution.num_verts()},
-                          {"triangles", solution.num_cells()}};
+                          {"vertices", written.num_verts()},
+                          {"triangles", written.num_cells()},
+                          {"fields_onto_mesh", renumbered ? "transferred" : "copied"}};
     report["field_change"] = json::object();
     if (i > 0) {
       report["field_change"] =

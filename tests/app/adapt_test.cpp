@@ -3,10 +3,13 @@
 // and its log's tail, --resume goes on from there; bad options are exit 2.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli_run.hpp"
 
@@ -142,6 +145,40 @@ TEST(AdaptCommand, FailingSolverStopsWithItsExitCodeAndLogTailThenResumeComplete
   ASSERT_EQ(longer.code, 0) << longer.out << longer.err;
   EXPECT_EQ(report(dir, "iter-02")["remesh"]["complexity"], 1200);
   EXPECT_TRUE(fs::exists(dir + "/iter-03/report.json"));
+}
+
+// The boundary markers of a Medit .mesh, in the order of its Edges.
+std::vector<int> edge_markers(const std::string& path) {
+  std::istringstream in(slurp(path));
+  std::string word;
+  while (in >> word && word != "Edges") {
+  }
+  std::size_t n = 0;
+  in >> n;
+  std::vector<int> markers(n);
+  for (int& m : markers) {
+    long a = 0, b = 0;
+    in >> a >> b >> m;
+  }
+  return markers;
+}
+
+TEST(AdaptCommand, MarkersStayWhenTheSolverRenumbersAndDropsThem) {
+  const std::string dir = fresh("renumbered");
+  const Result r =
+      run("adapt --solver '" AFTMESH_FAKE_SOLVER " --renumber {mesh} {solution}' --initial " +
+          initial_mesh() + " --iterations 2 --complexity 600 --field u --format mesh -o " + dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::vector<int> before = edge_markers(dir + "/iter-00/mesh.mesh");
+  std::vector<int> after = edge_markers(dir + "/iter-01/mesh.mesh");
+  std::sort(before.begin(), before.end());
+  before.erase(std::unique(before.begin(), before.end()), before.end());
+  std::sort(after.begin(), after.end());
+  after.erase(std::unique(after.begin(), after.end()), after.end());
+  EXPECT_EQ(before, (std::vector<int>{1, 2, 3, 4}));
+  EXPECT_EQ(after, before);
+  EXPECT_EQ(edge_markers(dir + "/iter-00/solution.mesh").front(), 0);
+  EXPECT_EQ(report(dir, "iter-01")["solution"]["fields_onto_mesh"], "transferred");
 }
 
 TEST(AdaptCommand, SolverThatWritesNothingIsExitOne) {

@@ -2,12 +2,14 @@
 // with one vertex field u = tanh(50 (y - 0.5 - 0.25 sin(2 pi x))), the curved front of #6, and
 // prints a few lines of "progress" as solvers do.
 //
-//   fake_solver MESH SOLUTION [CODE [MATCH]]
+//   fake_solver [--renumber] MESH SOLUTION [CODE [MATCH]]
 //
 // With CODE it fails instead: it prints 30 numbered lines, writes nothing and exits with CODE,
-// when MESH contains MATCH (always, without MATCH).
+// when MESH contains MATCH (always, without MATCH). --renumber writes the vertices in reverse
+// order and every boundary marker 0, as solvers that renumber and keep no tags do.
 #include <aftmesh/solver_io/mesh_file.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,8 +18,13 @@
 #include <variant>
 
 int main(int argc, char** argv) {
+  const bool renumber = argc > 1 && std::string(argv[1]) == "--renumber";
+  if (renumber) {
+    --argc;
+    ++argv;
+  }
   if (argc < 3 || argc > 5) {
-    std::fprintf(stderr, "usage: fake_solver MESH SOLUTION [CODE [MATCH]]\n");
+    std::fprintf(stderr, "usage: fake_solver [--renumber] MESH SOLUTION [CODE [MATCH]]\n");
     return 64;
   }
   const std::string mesh_path = argv[1], solution_path = argv[2];
@@ -38,6 +45,17 @@ int main(int argc, char** argv) {
     }
     mesh.vert_fields = {u};  // a solver writes its own fields, not the ones it was given
     mesh.cell_fields.clear();
+    if (renumber) {
+      const aftmesh::Id n = mesh.num_verts();
+      auto reversed = [n](aftmesh::Id v) { return n - 1 - v; };
+      aftmesh::Mesh2 r = mesh;
+      for (aftmesh::Id v = 0; v < n; ++v) r.point(reversed(v)) = mesh.point(v);
+      for (aftmesh::Id& v : r.cell2vert) v = reversed(v);
+      for (aftmesh::Id& v : r.facet2vert) v = reversed(v);
+      for (int& m : r.facet_marker) m = 0;
+      std::reverse(r.vert_fields[0].values.begin(), r.vert_fields[0].values.end());
+      mesh = std::move(r);
+    }
     aftmesh::write_mesh(solution_path, mesh);
     std::printf("fake solver: wrote %s\n", solution_path.c_str());
   } catch (const std::exception& e) {
