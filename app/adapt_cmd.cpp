@@ -47,11 +47,11 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct AdaptOptions : MetricCliOptions {
+struct AdaptOptions {
   std::string solver, initial, output, format = "xdmf", transfer = "linear";
   int iterations = 0;
-  std::vector<double> complexity;
-  std::vector<std::string> fields;
+  std::vector<double> complexity;  // of each remesh, the last repeated
+  MetricCliOptions metric;         // its complexity set per remesh
   bool resume = false;
 };
 
@@ -87,6 +87,15 @@ class Layout {
 // The complexity of the remesh that iteration i makes.
 double complexity_at(const AdaptOptions& o, int i) {
   return o.complexity[std::min<std::size_t>(std::size_t(i), o.complexity.size() - 1)];
+}
+
+// The options of solution_metric for the remesh that iteration i makes of `solution`;
+// InputError for bad metric options (a bad norm, h_min above h_max).
+SolutionMetricOptions metric_options(const AdaptOptions& o, int i, const Mesh2& solution) {
+  MetricCliOptions m = o.metric;
+  m.complexity = complexity_at(o, i);
+  m.error = 0;
+  return solution_metric_options(m, solution);
 }
 
 // ".xdmf" from "xdmf" or ".xdmf"; InputError unless aftmesh reads and writes it.
@@ -222,16 +231,14 @@ json conformity_json(const MetricConformity& c) {
           {"in_range_fraction", c.in_range_fraction()},
           {"length", {{"min", c.min_length}, {"mean", c.mean_length}, {"max", c.max_length}}},
           {"quality", {{"min", c.min_quality}, {"mean", c.mean_quality}}},
-          {"cells_below_half", c.below_half}};
+          {"below_0.5", c.below_half}};
 }
 
 // The solution's metric of the given complexity, the solution remeshed to it with its fields
 // transferred, written to `next.mesh`; the remesh's report as JSON.
-json remesh_to_next(const Mesh2& solution, const std::string& source, const AdaptOptions& o,
-                    double complexity, const IterationFiles& next) {
-  SolutionMetricOptions metric = solution_metric_options(o, diameter(solution));
-  metric.fields = o.fields;
-  metric.lp.complexity = complexity;
+json remesh_to_next(const Mesh2& solution, const std::string& source, const AdaptOptions& o, int i,
+                    const IterationFiles& next) {
+  const SolutionMetricOptions metric = metric_options(o, i, solution);
   RemeshOptions options;
   options.transfer = o.transfer == "bounded" ? TransferMode::bounded : TransferMode::linear;
   SolutionMetricReport metric_report;
@@ -251,12 +258,12 @@ json remesh_to_next(const Mesh2& solution, const std::string& source, const Adap
   for (const SolutionMetricReport::FieldInfo& f : metric_report.fields)
     fields.push_back({{"name", f.name}, {"min", f.min}, {"max", f.max}, {"constant", f.constant}});
   return {
-      {"complexity", complexity},
+      {"complexity", metric.lp.complexity},
       {"mesh", (fs::path("..") / next.name / fs::path(next.mesh).filename()).string()},
-      {"old", {{"vertices", r.old_vertices}, {"triangles", r.old_cells}}},
+      {"old", {{"vertices", r.old_vertices}, {"cells", r.old_cells}}},
       {"new",
        {{"vertices", r.new_vertices},
-        {"triangles", r.new_cells},
+        {"cells", r.new_cells},
         {"boundary_sides", r.boundary_sides},
         {"fixed_points", r.fixed_points}}},
       {"metric", {{"predicted_vertices", metric_report.complexity}, {"fields", fields}}},
@@ -264,12 +271,12 @@ json remesh_to_next(const Mesh2& solution, const std::string& source, const Adap
        {{"metric", r.seconds_metric},
         {"background", r.seconds_background},
         {"boundary", r.seconds_boundary},
-        {"generation", r.seconds_generation},
+        {"advancing_front", r.seconds_generation},
         {"improvement", r.seconds_improvement},
         {"transfer", r.seconds_transfer},
         {"conformity", r.seconds_conformity},
         {"total", seconds}}},
-      {"operations",
+      {"improvement",
        {{"swaps", r.swaps}, {"moves", r.moves}, {"splits", r.splits}, {"collapses", r.collapses}}},
       {"conformity", conformity_json(r.conformity)},
       {"warnings", r.warnings}};
@@ -332,7 +339,6 @@ void check_options(const AdaptOptions& o) {
   if (o.iterations < 1)
     throw InputError("--iterations", "",
                      "K must be at least 1 (got " + std::to_string(o.iterations) + ")");
-  parse_norm(o.norm);
   if (fs::exists(o.output) && !fs::is_directory(o.output))
     throw InputError(o.output, "", "not a folder: -o names the folder of the iterations");
   if (!o.resume && fs::exists(o.output) && !fs::is_empty(o.output))
@@ -354,18 +360,20 @@ int run_adapt(const AdaptOptions& o) {
   Mesh2 initial, previous_solution;
   json previous_report, made;
   if (start == 0) {
-    initial = read_2d(o.initial);  // before DIR is made: a bad mesh leaves nothing behind
+    initial = read_2d(o.initial);  // before DIR is made: bad input leaves nothing behind
+    metric_options(o, 0, initial);
   } else if (start < K) {
     const IterationFiles last = layout.at(start - 1), next = layout.at(start);
     std::printf("resuming %s at iteration %02d (%d complete)\n", o.output.c_str(), start, start);
     bool renumbered = false;
     previous_solution =
         on_solver_mesh(read_2d(last.mesh), read_2d(last.solution), last.solution, &renumbered);
+    metric_options(o, start - 1, previous_solution);
     previous_report = read_json(last.report);
     if (previous_report["remesh"].is_null() || !fs::exists(next.mesh)) {
       // The run stopped after its last iteration (a smaller K): its remesh is still to do.
       previous_report["remesh"] =
-          remesh_to_next(previous_solution, last.solution, o, complexity_at(o, start - 1), next);
+          remesh_to_next(previous_solution, last.solution, o, start - 1, next);
       write_json(last.report, previous_report);
     }
   }
@@ -385,7 +393,7 @@ int run_adapt(const AdaptOptions& o) {
     } else {
       const json& r = previous_report["remesh"];
       report["mesh"] = {{"vertices", r["new"]["vertices"]},
-                        {"triangles", r["new"]["triangles"]},
+                        {"triangles", r["new"]["cells"]},
                         {"boundary_sides", r["new"]["boundary_sides"]},
                         {"made_by", made_by(r, "../" + layout.at(i - 1).name + "/" +
                                                    fs::path(files.solution).filename().string())}};
@@ -404,7 +412,7 @@ int run_adapt(const AdaptOptions& o) {
                         {"log", "solver.log"}};
 
     const Mesh2 written = read_2d(files.solution);
-    check_fields(written, o.fields, files.solution);
+    check_fields(written, o.metric.fields, files.solution);
     bool renumbered = false;
     Mesh2 solution = on_solver_mesh(read_2d(files.mesh), written, files.solution, &renumbered);
     report["solution"] = {{"file", fs::path(files.solution).filename().string()},
@@ -413,15 +421,14 @@ int run_adapt(const AdaptOptions& o) {
                           {"fields_onto_mesh", renumbered ? "transferred" : "copied"}};
     report["field_change"] = json::object();
     if (i > 0) {
-      report["field_change"] =
-          field_change(previous_solution, layout.at(i - 1).solution, solution, o.fields, mode);
+      report["field_change"] = field_change(previous_solution, layout.at(i - 1).solution, solution,
+                                            o.metric.fields, mode);
       report["field_change_against"] = "the solution of " + layout.at(i - 1).name +
                                        " transferred onto this one's vertices (" + o.transfer + ")";
     }
     report["remesh"] = nullptr;
     if (i + 1 < K)
-      report["remesh"] =
-          remesh_to_next(solution, files.solution, o, complexity_at(o, i), layout.at(i + 1));
+      report["remesh"] = remesh_to_next(solution, files.solution, o, i, layout.at(i + 1));
     write_json(files.report, report);
     print_status(i, report);
     previous_solution = std::move(solution);
@@ -432,14 +439,14 @@ int run_adapt(const AdaptOptions& o) {
   std::vector<json> reports;
   for (int i = 0; i < K; ++i) reports.push_back(read_json(layout.at(i).report));
   std::string summary = "aftmesh adapt: " + std::to_string(K) + " iterations in " + o.output +
-                        "\nsolver: " + o.solver + "\n\n" + summary_table(reports, o.fields) +
+                        "\nsolver: " + o.solver + "\n\n" + summary_table(reports, o.metric.fields) +
                         "\ntarget N, edges in range (metric length in [1/sqrt2, sqrt2]) and "
                         "quality in the metric: of the remesh that made the iteration's mesh;\n"
                         "change: area-weighted L2 norm of the field minus the previous "
                         "iteration's, transferred, relative to the field's range.\n";
   write_text(layout.file("summary.txt"), summary);
   std::printf("\n%s", summary.c_str());
-  plot_convergence(reports, o.fields, layout.file("convergence.png"));
+  plot_convergence(reports, o.metric.fields, layout.file("convergence.png"));
   std::printf("summary: %s, plot: %s\n", layout.file("summary.txt").c_str(),
               layout.file("convergence.png").c_str());
   return 0;
@@ -458,16 +465,15 @@ void add_adapt_command(CLI::App& app, Run& run) {
       ->required();
   cmd->add_option("--initial", o->initial, "The mesh of the first iteration")->required();
   cmd->add_option("--iterations", o->iterations, "K, the number of solver runs")->required();
+  add_metric_options(cmd, o->metric)->required();
+  // A complexity per remesh instead of one; no --error target.
+  for (const char* name : {"--complexity", "--error"}) cmd->remove_option(cmd->get_option(name));
   cmd->add_option("--complexity", o->complexity,
                   "Target complexity of each remesh: N[,N2,...], one per iteration, the last "
                   "repeated")
       ->required()
       ->delimiter(',')
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--field", o->fields, "Scalar vertex field(s) to adapt to: NAME[,NAME...]")
-      ->required()
-      ->delimiter(',');
-  add_metric_options(cmd, *o);
   cmd->add_option("--format", o->format,
                   "The file format the solver reads and writes: xdmf (default), h5, msh, mesh "
                   "or cgns");

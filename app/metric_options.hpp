@@ -1,44 +1,42 @@
 #pragma once
-// The metric options that `aftmesh metric` (#6) and `aftmesh adapt` (#7) share: their CLI11
-// registration and how they map to SolutionMetricOptions.
+// The metric options shared by `aftmesh metric`, `aftmesh remesh` and `aftmesh adapt` (#6, #7):
+// registered once, turned into SolutionMetricOptions once, reported once.
 #include <aftmesh/core/mesh.hpp>
 #include <aftmesh/metric/solution_metric.hpp>
 
 #include <CLI/CLI.hpp>
-#include <algorithm>
-#include <limits>
 #include <string>
+#include <vector>
 
 namespace aftmesh::cli {
 
 struct MetricCliOptions {
+  std::vector<std::string> fields;
   std::string norm = "2", recovery = "lsq";
-  double h_min = 0, h_max = 0, max_aspect = 1e6;  // 0: from the domain's diameter
-  double gradation = 0;                           // 0: no gradation
+  double complexity = 0, error = 0;
+  double h_min = 0, h_max = 0, max_aspect = 1e6;
+  double gradation = 0;
   bool smooth = false;
 };
 
-// --norm --hmin --hmax --max-aspect --gradation --smooth --recovery on `cmd`.
-void add_metric_options(CLI::App* cmd, MetricCliOptions& o);
+// --field, --complexity, --error, --norm, --hmin, --hmax, --max-aspect, --gradation, --smooth,
+// --recovery. Returns the --field option (required by `metric`, optional elsewhere).
+CLI::Option* add_metric_options(CLI::App* cmd, MetricCliOptions& o);
 
-// 1, 2, any p >= 1, or infinity for "inf"; InputError (naming --norm) otherwise.
-double parse_norm(const std::string& s);
-
-// The options of solution_metric for a domain of this diameter (the default h_max, and 1e-7 of
-// it the default h_min); the fields and the target (complexity or error) are left to the
-// caller. InputError when h_min is above h_max.
-SolutionMetricOptions solution_metric_options(const MetricCliOptions& o, double diameter);
-
-// The diagonal of the mesh's bounding box (1 for an empty mesh).
+// The options for solution_metric: h_max defaults to the mesh's diameter, h_min to 1e-7 of
+// it. InputError for a bad norm, h_min above h_max, or no target (neither complexity nor
+// error).
 template <int Dim>
-double diameter(const SimplexMesh<Dim>& mesh) {
-  using Point = typename SimplexMesh<Dim>::Point;
-  Point lo = Point::Constant(std::numeric_limits<double>::max()), hi = -lo;
-  for (Id v = 0; v < mesh.num_verts(); ++v) {
-    lo = lo.cwiseMin(mesh.point(v));
-    hi = hi.cwiseMax(mesh.point(v));
-  }
-  return mesh.num_verts() > 0 ? (hi - lo).norm() : 1.0;
-}
+SolutionMetricOptions solution_metric_options(const MetricCliOptions& o,
+                                              const SimplexMesh<Dim>& mesh);
+
+// The lines `aftmesh metric` prints about the computation (fields, Lp, bounds, smoothing,
+// gradation, complexity, times), notices on stderr naming `solution`.
+void print_metric_report(const MetricCliOptions& o, const SolutionMetricOptions& s,
+                         const SolutionMetricReport& r, const std::string& solution, int dim);
+
+// The diameter of the mesh's bounding box.
+template <int Dim>
+double diameter(const SimplexMesh<Dim>& mesh);
 
 }  // namespace aftmesh::cli
