@@ -126,6 +126,13 @@ Mesh2 read_2d(const std::string& path) {
   return std::get<Mesh2>(std::move(any));
 }
 
+// Removes a mesh file left by an earlier run and, for Medit, the .sol beside it, which
+// read_mesh would otherwise take for the fields of a new .mesh written without one.
+void remove_mesh_file(const std::string& path) {
+  fs::remove(path);
+  if (fs::path(path).extension() == ".mesh") fs::remove(fs::path(path).replace_extension(".sol"));
+}
+
 // Writes what the format holds (warnings on stderr; the notes every iteration would repeat are
 // left out).
 void write_for_solver(const std::string& path, Mesh2 mesh) {
@@ -134,6 +141,7 @@ void write_for_solver(const std::string& path, Mesh2 mesh) {
     if (line.rfind("note: ", 0) != 0)
       std::fprintf(stderr, "aftmesh: warning: %s: %s\n", path.c_str(), line.c_str());
   Progress progress("writing " + path);
+  remove_mesh_file(path);
   write_mesh(path, std::get<Mesh2>(any));
 }
 
@@ -358,7 +366,7 @@ int run_adapt(const AdaptOptions& o) {
 
   // What the first iteration to run starts from.
   Mesh2 initial, previous_solution;
-  json previous_report, made;
+  json previous_report;
   if (start == 0) {
     initial = read_2d(o.initial);  // before DIR is made: bad input leaves nothing behind
     metric_options(o, 0, initial);
@@ -375,6 +383,10 @@ int run_adapt(const AdaptOptions& o) {
       previous_report["remesh"] =
           remesh_to_next(previous_solution, last.solution, o, start - 1, next);
       write_json(last.report, previous_report);
+      const json& r = previous_report["remesh"];
+      std::printf("iteration %02d: remeshed for N = %.0f: %d vertices, %.2f s\n", start - 1,
+                  r["complexity"].get<double>(), r["new"]["vertices"].get<int>(),
+                  r["seconds"]["total"].get<double>());
     }
   }
   fs::create_directories(layout.root());
@@ -382,8 +394,8 @@ int run_adapt(const AdaptOptions& o) {
   for (int i = start; i < K; ++i) {
     const IterationFiles files = layout.at(i);
     fs::create_directories(files.dir);
-    fs::remove(files.report);    // a report left by an earlier run is not this run's
-    fs::remove(files.solution);  // nor is its solution
+    fs::remove(files.report);          // a report left by an earlier run is not this run's
+    remove_mesh_file(files.solution);  // nor is its solution
     json report = {{"iteration", i}};
     if (i == 0) {
       report["mesh"] = counts(initial);
