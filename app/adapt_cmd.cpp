@@ -29,6 +29,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
 #include <variant>
 #include <vector>
@@ -133,12 +134,13 @@ void remove_mesh_file(const std::string& path) {
   if (fs::path(path).extension() == ".mesh") fs::remove(fs::path(path).replace_extension(".sol"));
 }
 
-// Writes what the format holds (warnings on stderr; the notes every iteration would repeat are
-// left out).
+// Writes what the format holds; what it drops is said once a run, not every iteration (the
+// notes are left out).
 void write_for_solver(const std::string& path, Mesh2 mesh) {
+  static std::set<std::string> said;
   AnyMesh any = std::move(mesh);
   for (const std::string& line : keep_what_format_holds(any, path))
-    if (line.rfind("note: ", 0) != 0)
+    if (line.rfind("note: ", 0) != 0 && said.insert(line).second)
       std::fprintf(stderr, "aftmesh: warning: %s: %s\n", path.c_str(), line.c_str());
   Progress progress("writing " + path);
   remove_mesh_file(path);
