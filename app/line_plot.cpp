@@ -195,7 +195,7 @@ void draw_chart(cairo_t* cr, const LineChart& chart, double x0, double y0, doubl
   }
   cairo_restore(cr);
 
-  // The legend, top right inside the frame.
+  // The legend, in the corner of the frame that covers the fewest points of the lines.
   std::vector<std::size_t> listed;
   double text_w = 0;
   cairo_set_font_size(cr, 10.5);
@@ -208,7 +208,37 @@ void draw_chart(cairo_t* cr, const LineChart& chart, double x0, double y0, doubl
   }
   if (listed.empty()) return;
   const double row = 16, box_w = text_w + 44, box_h = row * double(listed.size()) + 8;
-  const double bx = right - box_w - 8, by = top + 8;
+  auto covered = [&](double x, double y) {
+    std::size_t count = 0;
+    for (const LineSeries& ser : chart.series) {
+      const std::size_t n = std::min(ser.x.size(), ser.y.size());
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!std::isfinite(ser.x[i]) || !usable(ser.y[i], chart.log_y)) continue;
+        // The point and, towards the next one, the segment sampled.
+        const bool next =
+            i + 1 < n && std::isfinite(ser.x[i + 1]) && usable(ser.y[i + 1], chart.log_y);
+        for (int k = 0; k < (next ? 16 : 1); ++k) {
+          const double t = k / 16.0;
+          const double qx = px(ser.x[i]) + (next ? t * (px(ser.x[i + 1]) - px(ser.x[i])) : 0);
+          const double qy = py(ser.y[i]) + (next ? t * (py(ser.y[i + 1]) - py(ser.y[i])) : 0);
+          count += qx >= x - 4 && qx <= x + box_w + 4 && qy >= y - 4 && qy <= y + box_h + 4;
+        }
+      }
+    }
+    return count;
+  };
+  double bx = right - box_w - 8, by = top + 8;
+  std::size_t least = covered(bx, by);
+  for (const auto& [x, y] :
+       {std::pair{left + 8, top + 8}, std::pair{right - box_w - 8, bottom - box_h - 8},
+        std::pair{left + 8, bottom - box_h - 8}}) {
+    const std::size_t c = covered(x, y);
+    if (c < least) {
+      least = c;
+      bx = x;
+      by = y;
+    }
+  }
   cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
   cairo_rectangle(cr, bx, by, box_w, box_h);
   cairo_fill_preserve(cr);
