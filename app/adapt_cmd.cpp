@@ -203,8 +203,9 @@ std::vector<double> vertex_areas(const Mesh2& mesh) {
 }
 
 // The change of each field from `previous` (transferred onto the vertices of `current`) to
-// `current`: the area-weighted L2 norm and the largest value of the difference, both divided by
-// the field's range on `current` (by 1 when it is constant).
+// `current`: the L2 norm of the difference (its root mean square over the domain, vertex areas
+// as weights) and its largest value, both divided by the field's range on `current` (by 1 when
+// it is constant).
 json field_change(const Mesh2& previous, const std::string& previous_source, const Mesh2& current,
                   const std::vector<std::string>& fields, TransferMode mode) {
   Mesh2 carried;  // the geometry of `current` only
@@ -456,8 +457,9 @@ int run_adapt(const AdaptOptions& o) {
                         "\nsolver: " + o.solver + "\n\n" + summary_table(reports, o.metric.fields) +
                         "\ntarget N, edges in range (metric length in [1/sqrt2, sqrt2]) and "
                         "quality in the metric: of the remesh that made the iteration's mesh;\n"
-                        "change: area-weighted L2 norm of the field minus the previous "
-                        "iteration's, transferred, relative to the field's range.\n";
+                        "change: L2 norm (root mean square, vertex areas as weights) of the "
+                        "field minus the previous iteration's, transferred, relative to the "
+                        "field's range.\n";
   write_text(layout.file("summary.txt"), summary);
   std::printf("\n%s", summary.c_str());
   plot_convergence(reports, o.metric.fields, layout.file("convergence.png"));
