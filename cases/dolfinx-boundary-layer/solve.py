@@ -90,15 +90,22 @@ def main():
     boundary = dmesh.exterior_facet_indices(msh.topology)
     bc = fem.dirichletbc(u_nodal, fem.locate_dofs_topological(V, tdim - 1, boundary))
 
-    # SUPG with the element length along b, h_b = 2 |b| / sum_i |b . grad(phi_i)| over the
-    # three P1 basis functions (Brooks-Hughes): it follows the stretching of anisotropic
-    # triangles. With K the inverse Jacobian, b . grad(phi_i) is (K b) . grad_ref(phi_i), and
-    # the reference gradients are (-1, -1), (1, 0), (0, 1): the sum does not depend on the
-    # vertex order. tau = (4 |b|^2 / h_b^2 + 144 eps^2 / h_b^4)^(-1/2) (Shakib's blend of the
-    # advective and diffusive limits). For P1 the cellwise laplace(u) of the residual is 0.
-    Kb = ufl.JacobianInverse(msh) * b
+    # SUPG, tau = (4 |b|^2 / h_b^2 + 14.4 eps^2 G:G)^(-1/2) (Shakib's blend of the advective
+    # and diffusive limits), with two measures of the cell that follow anisotropic stretching:
+    # - h_b = 2 |b| / sum_i |b . grad(phi_i)|, the cell's length along b (Brooks-Hughes), the
+    #   sum over the three P1 basis functions;
+    # - G = sum_i grad(phi_i) grad(phi_i)^T, the cell's metric: G:G ~ 1 / h_min^4, so a thin
+    #   cell is diffusive across its thickness even when b runs along its length, and gets
+    #   little stabilization (on an adapted mesh that resolves the layers, tau -> 0).
+    # With K the inverse Jacobian, grad(phi_i) = K^T g_i for the reference gradients g_i =
+    # (-1, -1), (1, 0), (0, 1): both sums do not depend on the vertex order. 14.4 = 144 / 10
+    # makes tau the classic one on right isosceles cells (G:G = 10 / h^4, h_b = h).
+    # For P1 the cellwise laplace(u) in the residual is 0.
+    K = ufl.JacobianInverse(msh)
+    Kb = K * b
     h_b = 2 * ufl.sqrt(ufl.dot(b, b)) / (abs(Kb[0]) + abs(Kb[1]) + abs(Kb[0] + Kb[1]))
-    tau = 1 / ufl.sqrt(4 * ufl.dot(b, b) / h_b**2 + 144 * eps**2 / h_b**4)
+    G = K.T * ufl.as_matrix([[2, 1], [1, 2]]) * K  # sum_i g_i g_i^T = [[2, 1], [1, 2]]
+    tau = 1 / ufl.sqrt(4 * ufl.dot(b, b) / h_b**2 + 14.4 * eps**2 * ufl.inner(G, G))
 
     u, v = ufl.TrialFunction(V), ufl.TestFunction(V)
     dxq = ufl.dx(metadata={"quadrature_degree": args.quadrature})  # f is far from polynomial
