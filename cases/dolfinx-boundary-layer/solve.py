@@ -6,13 +6,14 @@
 with b = (1, 0) and the manufactured exact solution
 
     u_exact = B(x) * (1 + tanh((y - y0(x)) / delta)) / 2,
-    B(x)    = (1 - exp(-(1 - x) / eps)) / (1 - exp(-1 / eps))    (boundary layer at the outflow x = 1)
-    y0(x)   = 0.5 + 0.25 sin(pi (x - 0.5))                       (interior front, x = 0 to x = 1)
+    B(x)    = (1 - exp(-(1 - x) / eps)) / (1 - exp(-1 / eps))   (layer at the outflow wall x = 1)
+    y0(x)   = 0.5 + 0.25 sin(pi (x - 0.5))                      (interior front from x = 0 to 1)
 
 f and the Dirichlet data come from u_exact, so the error is measured against it exactly.
 
 Usage: solve.py MESH.xdmf SOLUTION.xdmf [--errors FILE.csv] [--eps E] [--delta D]
-Prints `vertices N cells M L2 e1 Linf e2 time T`; exit 2 when MESH is missing or unreadable.
+Prints `vertices N cells M L2 e1 Linf e2 time T` (T: seconds from reading MESH to writing
+SOLUTION, imports not counted); exit 2 when MESH is missing or unreadable.
 """
 import argparse
 import os
