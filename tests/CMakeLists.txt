@@ -147,6 +147,17 @@ endif()
 set_tests_properties(solver_io.dolfinx_check PROPERTIES LABELS solver_io TIMEOUT 300
   SKIP_RETURN_CODE 77 SKIP_REGULAR_EXPRESSION "dolfinx_check: SKIP")
 
+# #7 point 5: aftmesh adapt drives the dolfinx case (cases/dolfinx-boundary-layer) for 6
+# iterations and its error against the exact solution must fall at each (check_errors.py).
+# Skipped (77) where dolfinx is missing.
+if(dolfinx_python)
+  add_test(NAME case.dolfinx_boundary_layer
+    COMMAND ${PROJECT_SOURCE_DIR}/cases/dolfinx-boundary-layer/run_loop.sh $<TARGET_FILE:aftmesh>
+      ${dolfinx_python} ${CMAKE_CURRENT_BINARY_DIR}/dolfinx-boundary-layer)
+  set_tests_properties(case.dolfinx_boundary_layer PROPERTIES LABELS app TIMEOUT 900
+    SKIP_RETURN_CODE 77)
+endif()
+
 # CGNS (cgns.hpp): the tests also write files with the raw CGNS API (layouts of other tools),
 # and cgnscheck (cgns-convert) checks what cgns_sample writes; skipped (exit 77) without it.
 target_sources(solver_io_tests PRIVATE solver_io/cgns_test.cpp)
