@@ -231,7 +231,12 @@ template <int Dim>
 typename BackgroundMesh<Dim>::Location BackgroundMesh<Dim>::locate(const Vector<Dim>& x,
                                                                    Id* hint) const {
   int steps = 0;
-  if (hint && *hint < mesh_.num_cells()) {
+  // A hint far from x (a caller that jumps about: candidates sorted by length, not by place)
+  // would cost a long walk: the tree search is cheaper beyond some 16 typical cells.
+  const bool near = hint && *hint < mesh_.num_cells() &&
+                    (mesh_.point(mesh_.cell(*hint)[0]) - x).squaredNorm() <
+                        256 * typical_cell_size_ * typical_cell_size_;
+  if (near) {
     const Id c = walk(x, *hint, steps);
     if (c != no_id) {
       *hint = c;

@@ -6,16 +6,30 @@
 
 namespace aftmesh {
 
+// 2 x 2: Eigen's closed form (computeDirect), several times faster than the QR iteration and
+// as accurate for 2 x 2 (not for 3 x 3, which keeps the iteration). Every background-mesh query
+// with log-Euclidean interpolation takes one exponential (#7: a fifth of a remesh's time).
+template <int Dim>
+Eigen::SelfAdjointEigenSolver<Matrix<Dim>> eigen_of(const Matrix<Dim>& m) {
+  Eigen::SelfAdjointEigenSolver<Matrix<Dim>> eig;
+  if constexpr (Dim == 2) {
+    eig.computeDirect(m);
+  } else {
+    eig.compute(m);
+  }
+  return eig;
+}
+
 template <int Dim>
 Matrix<Dim> log_spd(const Matrix<Dim>& m) {
-  Eigen::SelfAdjointEigenSolver<Matrix<Dim>> eig(m);
+  const Eigen::SelfAdjointEigenSolver<Matrix<Dim>> eig = eigen_of<Dim>(m);
   return eig.eigenvectors() * eig.eigenvalues().array().log().matrix().asDiagonal() *
          eig.eigenvectors().transpose();
 }
 
 template <int Dim>
 Matrix<Dim> exp_symmetric(const Matrix<Dim>& s) {
-  Eigen::SelfAdjointEigenSolver<Matrix<Dim>> eig(s);
+  const Eigen::SelfAdjointEigenSolver<Matrix<Dim>> eig = eigen_of<Dim>(s);
   return eig.eigenvectors() * eig.eigenvalues().array().exp().matrix().asDiagonal() *
          eig.eigenvectors().transpose();
 }

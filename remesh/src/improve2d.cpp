@@ -45,18 +45,27 @@ struct VertexTransforms {
   // Evaluates T at vertices first..end (all of them after smoothing moved them).
   void update(const Mesh2& m, const SizeField<2>& field, Id first) {
     t.resize(m.num_verts());
-    for (Id v = first; v < m.num_verts(); ++v) t[v] = field.transformation(m.point(v), &hint);
+    where.resize(m.num_verts(), no_id);
+    for (Id v = first; v < m.num_verts(); ++v) set(m, field, v);
   }
+  // T at vertex v, where it is now; the background cell found is v's hint.
+  void set(const Mesh2& m, const SizeField<2>& field, Id v) {
+    t[v] = field.transformation(m.point(v), &hint);
+    where[v] = hint;
+  }
+  // Per vertex, the hint of the size field's last query there: a query near a vertex starts
+  // from it (queries from sorted candidate lists jump about the mesh).
+  std::vector<Id> where;
   Matrix<2> side(Id a, Id b) const { return 0.5 * (t[a] + t[b]); }
   Matrix<2> cell(const Id* v) const { return (t[v[0]] + t[v[1]] + t[v[2]]) / 3; }
   // Set by conform_to_metric_2d: side lengths integrated along the side in this field (the
   // measure conformity is judged by) instead of |T_side v|.
   const SizeField<2>* integrated = nullptr;
-  mutable Id length_hint = no_id;
   // Simpson's rule with T at the ends (cached) and at the midpoint: one query (smoothing).
   double simpson_length(const Mesh2& m, const SizeField<2>& field, Id a, Id b) const {
     const Vec v = m.point(b) - m.point(a);
-    const Matrix<2> tm = field.transformation(0.5 * (m.point(a) + m.point(b)), &length_hint);
+    Id h = where[a];
+    const Matrix<2> tm = field.transformation(0.5 * (m.point(a) + m.point(b)), &h);
     return ((t[a] * v).norm() + 4 * (tm * v).norm() + (t[b] * v).norm()) / 6;
   }
   double length(const Mesh2& m, Id a, Id b) const {
@@ -64,7 +73,8 @@ struct VertexTransforms {
       // Simpson's rule first: well inside the band, the adaptive integral would not leave it.
       const double l = simpson_length(m, *integrated, a, b);
       if (l > 0.8 && l < 1.25) return l;
-      return edge_metric_length<2>(m.point(a), m.point(b), *integrated, &length_hint);
+      Id h = where[a];
+      return edge_metric_length<2>(m.point(a), m.point(b), *integrated, &h);
     }
     return (side(a, b) * (m.point(b) - m.point(a))).norm();
   }
@@ -411,11 +421,13 @@ std::size_t collapse_pass(Mesh2& m, VertexTransforms& tv, double limit, double l
       for (int k = 0; k < 2; ++k) m.coords[2 * kept + k] = m.coords[2 * v + k];
       fixed[kept] = fixed[v];
       tv.t[kept] = tv.t[v];
+      tv.where[kept] = tv.where[v];
       ++kept;
     }
   m.coords.resize(2 * std::size_t(kept));
   fixed.resize(kept);
   tv.t.resize(kept);
+  tv.where.resize(kept);
   Id cells = 0;
   for (Id c = 0; c < m.num_cells(); ++c)
     if (!dead[c]) {
@@ -579,6 +591,7 @@ std::size_t metric_smooth(Mesh2& m, VertexTransforms& tv, const SizeField<2>& fi
       star(v, e0, q0);
       const Vec start = m.point(v);
       const Matrix<2> t_start = tv.t[v];
+      const Id cell_start = tv.where[v];
       Vec step = Vec::Zero();
       for (Id w : ring) {
         const double l = tv.simpson_length(m, field, v, w);
@@ -588,7 +601,8 @@ std::size_t metric_smooth(Mesh2& m, VertexTransforms& tv, const SizeField<2>& fi
       bool kept = false;
       for (double relax : {0.5, 0.25}) {
         m.point(v) = start + relax * step;
-        tv.t[v] = field.transformation(m.point(v), &tv.hint);
+        tv.hint = cell_start;
+        tv.set(m, field, v);
         double e1, q1;
         star(v, e1, q1);
         if (q1 > 0 && e1 < e0 && q1 >= std::min(q0, 0.5)) {
@@ -599,6 +613,7 @@ std::size_t metric_smooth(Mesh2& m, VertexTransforms& tv, const SizeField<2>& fi
       if (!kept) {
         m.point(v) = start;
         tv.t[v] = t_start;
+        tv.where[v] = cell_start;
       } else {
         ++moved;
       }
@@ -622,13 +637,16 @@ ImproveStats conform_to_metric_2d(Mesh2& m, const SizeField<2>& field, int round
     const std::size_t collapses = collapse_pass(m, tv, std::sqrt(0.5), std::sqrt(2.0), fixed);
     if (collapses > 0) n = cell_neighbours(m);
     const std::size_t swaps = swap_with(m, tv, n, 8 * std::size_t(m.num_cells()));
-    const std::size_t moves = metric_smooth(m, tv, field, fixed, 3);
+    const std::size_t moves = metric_smooth(m, tv, field, fixed, 5);
     stats.splits += splits;
     stats.collapses += collapses;
     stats.swaps += swaps;
     stats.moves += moves;
     if (splits + collapses + swaps == 0) break;
   }
+  // The worst angles last, as improve_mesh_2d does (a compass search per vertex): polar2-2d
+  // from a mean quality of 0.948 to 0.952 (bench/remesh_analytic_bench).
+  stats.moves += optimize_worst(m, tv, fixed, 40.0 * std::numbers::pi / 180, 3);
   return stats;
 }
 
