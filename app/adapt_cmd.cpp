@@ -41,6 +41,7 @@
 #include "json_output.hpp"
 #include "metric_options.hpp"
 #include "progress.hpp"
+#include "remesh_report.hpp"
 
 namespace aftmesh::cli {
 namespace {
@@ -236,15 +237,6 @@ json field_change(const Mesh2& previous, const std::string& previous_source, con
   return change;
 }
 
-json conformity_json(const MetricConformity& c) {
-  return {{"edges", c.edges},
-          {"edges_in_range", c.edges_in_range},
-          {"in_range_fraction", c.in_range_fraction()},
-          {"length", {{"min", c.min_length}, {"mean", c.mean_length}, {"max", c.max_length}}},
-          {"quality", {{"min", c.min_quality}, {"mean", c.mean_quality}}},
-          {"below_0.5", c.below_half}};
-}
-
 // The solution's metric of the given complexity, the solution remeshed to it with its fields
 // transferred, written to `next.mesh`; the remesh's report as JSON.
 json remesh_to_next(const Mesh2& solution, const std::string& source, const AdaptOptions& o, int i,
@@ -268,29 +260,12 @@ json remesh_to_next(const Mesh2& solution, const std::string& source, const Adap
   json fields = json::array();
   for (const SolutionMetricReport::FieldInfo& f : metric_report.fields)
     fields.push_back({{"name", f.name}, {"min", f.min}, {"max", f.max}, {"constant", f.constant}});
-  return {
-      {"complexity", metric.lp.complexity},
-      {"mesh", (fs::path("..") / next.name / fs::path(next.mesh).filename()).string()},
-      {"old", {{"vertices", r.old_vertices}, {"cells", r.old_cells}}},
-      {"new",
-       {{"vertices", r.new_vertices},
-        {"cells", r.new_cells},
-        {"boundary_sides", r.boundary_sides},
-        {"fixed_points", r.fixed_points}}},
-      {"metric", {{"predicted_vertices", metric_report.complexity}, {"fields", fields}}},
-      {"seconds",
-       {{"metric", r.seconds_metric},
-        {"background", r.seconds_background},
-        {"boundary", r.seconds_boundary},
-        {"advancing_front", r.seconds_generation},
-        {"improvement", r.seconds_improvement},
-        {"transfer", r.seconds_transfer},
-        {"conformity", r.seconds_conformity},
-        {"total", seconds}}},
-      {"improvement",
-       {{"swaps", r.swaps}, {"moves", r.moves}, {"splits", r.splits}, {"collapses", r.collapses}}},
-      {"conformity", conformity_json(r.conformity)},
-      {"warnings", r.warnings}};
+  json j = to_json(r);
+  j["complexity"] = metric.lp.complexity;
+  j["mesh"] = (fs::path("..") / next.name / fs::path(next.mesh).filename()).string();
+  j["metric"] = {{"predicted_vertices", metric_report.complexity}, {"fields", fields}};
+  j["seconds"]["total"] = seconds;
+  return j;
 }
 
 // What a later iteration's report says of the mesh it was given: the remesh that made it.
