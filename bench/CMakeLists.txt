@@ -40,3 +40,8 @@ add_executable(metric_smoothing_bench metric_smoothing_bench.cpp)
 target_link_libraries(metric_smoothing_bench PRIVATE aftmesh::metric CLI11::CLI11)
 target_include_directories(metric_smoothing_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 aftmesh_set_warnings(metric_smoothing_bench)
+
+# P1 interpolation error on solution-adapted meshes against N, and on uniform ones (#7 point 6).
+add_executable(convergence_study convergence_study.cpp)
+target_link_libraries(convergence_study PRIVATE aftmesh::remesh CLI11::CLI11)
+aftmesh_set_warnings(convergence_study)
