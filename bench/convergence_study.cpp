@@ -73,6 +73,7 @@ struct Problem {
   Domain2 domain;
   Function u;
   double area = 0;
+  double diameter = 0;  // of the bounding box: the default h_max, as `aftmesh remesh` takes it
   double coarse_h = 0;  // spacing of the uniform mesh the passes start from
 };
 
@@ -82,9 +83,8 @@ nlohmann::json polygon_domain(const std::vector<std::array<double, 2>>& corners,
   for (std::size_t i = 0; i < corners.size(); ++i) {
     const auto& a = corners[i];
     const auto& b = corners[(i + 1) % corners.size()];
-    curves.push_back({{"type", "polyline"},
-                      {"marker", int(i + 1)},
-                      {"points", {{a[0], a[1]}, {b[0], b[1]}}}});
+    curves.push_back(
+        {{"type", "polyline"}, {"marker", int(i + 1)}, {"points", {{a[0], a[1]}, {b[0], b[1]}}}});
   }
   return {{"dimension", 2}, {"loops", {{{"curves", curves}}}}, {"spacing", spacing}};
 }
@@ -114,11 +114,13 @@ Problem make_problem(const std::string& name) {
   if (name == "tanh" || name == "layer") {
     p.u = name == "tanh" ? Function(tanh_front) : Function(boundary_layer);
     p.area = 1;
+    p.diameter = std::sqrt(2.0);
     p.coarse_h = 0.05;
     p.domain = domain_from_json(polygon_domain(square, p.coarse_h), name);
   } else if (name == "corner") {
     p.u = corner_singularity;
     p.area = 3;
+    p.diameter = 2 * std::sqrt(2.0);
     p.coarse_h = 0.1;
     p.domain = domain_from_json(polygon_domain(l_shape, p.coarse_h), name);
   } else {
@@ -172,13 +174,15 @@ std::vector<QuadraturePoint> composite_rule(int s) {
   for (int i = 0; i < s; ++i)
     for (int j = 0; i + j < s; ++j) {
       add({i * h, j * h}, {(i + 1) * h, j * h}, {i * h, (j + 1) * h});
-      if (i + j < s - 1) add({(i + 1) * h, j * h}, {(i + 1) * h, (j + 1) * h}, {i * h, (j + 1) * h});
+      if (i + j < s - 1)
+        add({(i + 1) * h, j * h}, {(i + 1) * h, (j + 1) * h}, {i * h, (j + 1) * h});
     }
   return q;
 }
 
 struct Errors {
   double l2 = 0, linf = 0;
+  Vector<2> linf_at = Vector<2>::Zero();  // where the largest error is
 };
 
 Errors interpolation_error(const Mesh2& mesh, const Function& u,
@@ -187,25 +191,31 @@ Errors interpolation_error(const Mesh2& mesh, const Function& u,
   for (Id v = 0; v < mesh.num_verts(); ++v) uv[v] = u(mesh.point(v));
   static const std::array<std::array<double, 3>, 6> extra = {
       {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.5, 0.5, 0}, {0, 0.5, 0.5}, {0.5, 0, 0.5}}};
-  double sum = 0, linf = 0;
+  double sum = 0;
+  Errors out;
+  auto record = [&](double e, const Vector<2>& x) {
+    if (std::abs(e) > out.linf) out.linf = std::abs(e), out.linf_at = x;
+  };
   for (Id c = 0; c < mesh.num_cells(); ++c) {
     const auto t = mesh.cell(c);
     const Vector<2> a = mesh.point(t[0]), b = mesh.point(t[1]), d = mesh.point(t[2]);
     const double area = 0.5 * std::abs((b - a).x() * (d - a).y() - (b - a).y() * (d - a).x());
     auto error_at = [&](const std::array<double, 3>& l) {
       const Vector<2> x = l[0] * a + l[1] * b + l[2] * d;
-      return u(x) - (l[0] * uv[t[0]] + l[1] * uv[t[1]] + l[2] * uv[t[2]]);
+      const double e = u(x) - (l[0] * uv[t[0]] + l[1] * uv[t[1]] + l[2] * uv[t[2]]);
+      record(e, x);
+      return e;
     };
     double cell_sum = 0;
     for (const QuadraturePoint& q : rule) {
       const double e = error_at(q.lambda);
       cell_sum += q.weight * e * e;
-      linf = std::max(linf, std::abs(e));
     }
-    for (const auto& l : extra) linf = std::max(linf, std::abs(error_at(l)));
+    for (const auto& l : extra) error_at(l);
     sum += area * cell_sum;
   }
-  return {std::sqrt(sum), linf};
+  out.l2 = std::sqrt(sum);
+  return out;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -251,8 +261,8 @@ Mesh2 uniform_mesh_with(const Problem& problem, double vertices, double& seconds
     Mesh2 mesh = uniform_mesh(problem, h);
     const double t = wall_seconds() - t0;
     const double ratio = double(mesh.num_verts()) / vertices;
-    if (!best || std::abs(std::log(ratio)) <
-                     std::abs(std::log(double(best->num_verts()) / vertices))) {
+    if (!best ||
+        std::abs(std::log(ratio)) < std::abs(std::log(double(best->num_verts()) / vertices))) {
       best = std::move(mesh);
       seconds = t;
     }
@@ -265,7 +275,8 @@ Mesh2 uniform_mesh_with(const Problem& problem, double vertices, double& seconds
 struct AdaptSettings {
   int passes = 5;
   RecoveryMethod recovery = RecoveryMethod::least_squares;
-  double h_min = LpMetricOptions{}.h_min, h_max = LpMetricOptions{}.h_max;
+  // 0: the defaults of `aftmesh remesh`, 1e-7 times the domain's diameter and the diameter.
+  double h_min = 0, h_max = 0;
   double max_aspect = LpMetricOptions{}.max_aspect;
   std::optional<double> gradation;
   bool verbose = false;
@@ -296,8 +307,8 @@ Row adapted_row(const Problem& problem, const Mesh2& coarse, double n, double p,
   metric.recovery = settings.recovery;
   metric.lp.p = p;
   metric.lp.complexity = n;
-  metric.lp.h_min = settings.h_min;
-  metric.lp.h_max = settings.h_max;
+  metric.lp.h_min = settings.h_min > 0 ? settings.h_min : 1e-7 * problem.diameter;
+  metric.lp.h_max = settings.h_max > 0 ? settings.h_max : problem.diameter;
   metric.lp.max_aspect = settings.max_aspect;
   metric.gradation = settings.gradation;
   RemeshOptions remesh;
@@ -320,9 +331,11 @@ Row adapted_row(const Problem& problem, const Mesh2& coarse, double n, double p,
     mesh = std::move(result.mesh);
     if (settings.verbose) {
       const Errors e = interpolation_error(mesh, problem.u, rule);
-      std::printf("  %s pass %d: %u vertices, %u triangles, L2 %.3e, Linf %.3e, in range %.3f\n",
-                  label.c_str(), pass, mesh.num_verts(), mesh.num_cells(), e.l2, e.linf,
-                  result.report.conformity.in_range_fraction());
+      std::printf(
+          "  %s pass %d: %u vertices, %u triangles, L2 %.3e, Linf %.3e at (%.4f, %.4f), "
+          "edges in range %.3f\n",
+          label.c_str(), pass, mesh.num_verts(), mesh.num_cells(), e.l2, e.linf, e.linf_at.x(),
+          e.linf_at.y(), result.report.conformity.in_range_fraction());
       std::fflush(stdout);
     }
   }
@@ -422,9 +435,11 @@ int main(int argc, char** argv) {
   app.add_option("--p", p_list, "Lp norms of the adapted metrics, comma-separated (2,inf)");
   app.add_option("--passes", settings.passes, "Adaptation passes per mesh (default 5)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--h-min", settings.h_min, "Smallest spacing of the metric (lp.h_min)");
-  app.add_option("--h-max", settings.h_max, "Largest spacing of the metric (lp.h_max)");
-  app.add_option("--max-aspect", settings.max_aspect, "Largest aspect ratio (lp.max_aspect)");
+  app.add_option("--h-min", settings.h_min,
+                 "Smallest spacing of the metric (default 1e-7 x the domain's diameter)");
+  app.add_option("--h-max", settings.h_max,
+                 "Largest spacing of the metric (default the domain's diameter)");
+  app.add_option("--max-aspect", settings.max_aspect, "Largest aspect ratio (default 1e6)");
   app.add_option("--gradation", gradation, "Grade the metric with this beta (0: none)");
   app.add_option("--recovery", recovery, "Hessian recovery (least-squares, double-l2)");
   app.add_option("--subdivision", subdivision,
@@ -454,7 +469,7 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     std::vector<Row> rows;
     auto print_row = [](const Row& r) {
-      std::printf("| %s | %s | %.0f | %zu | %zu | %.3e | %.3e | %.1f |\n", r.kind.c_str(),
+      std::printf("| %s | %s | %.0f | %zu | %zu | %.3e | %.3e | %.2f |\n", r.kind.c_str(),
                   p_label(r.p).c_str(), r.n_target, r.vertices, r.triangles, r.errors.l2,
                   r.errors.linf, r.seconds);
       std::fflush(stdout);
