@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """Draws the convergence study (bench/convergence_study.cpp, docs/convergence.md).
 
-    bench/convergence_plot.py CSV_DIR IMAGE_DIR
+    bench/convergence_plot.py CSV_DIR IMAGE_DIR [NAME]
 
-Reads CSV_DIR/{tanh,layer,corner}.csv (those present) and writes IMAGE_DIR/convergence.png:
+Reads CSV_DIR/{tanh,layer,corner}.csv (those present) and writes IMAGE_DIR/NAME.png (NAME:
+convergence by default):
 one panel per function, the L2 (solid) and L-infinity (dashed) errors of the P1 interpolant
 against the vertex count, log-log, for the adapted meshes (one colour per Lp norm of the
 metric) and the uniform ones, with the optimal slope N^-1 for reference.
@@ -81,9 +82,10 @@ def draw(ax, title, rows):
 
 
 def main():
-    if len(sys.argv) != 3:
+    if len(sys.argv) not in (3, 4):
         sys.exit(__doc__)
     csv_dir, image_dir = sys.argv[1], sys.argv[2]
+    image_name = sys.argv[3] if len(sys.argv) == 4 else "convergence"
     present = [(name, title) for name, title in FUNCTIONS
                if os.path.exists(os.path.join(csv_dir, name + ".csv"))]
     if not present:
@@ -92,12 +94,17 @@ def main():
     for ax, (name, title) in zip(axes[0], present):
         draw(ax, title, read_rows(os.path.join(csv_dir, name + ".csv")))
     axes[0][0].set_ylabel("interpolation error |u - \u03a0\u2081u|")
-    handles, labels = axes[0][0].get_legend_handles_labels()
+    handles, labels = [], []  # every series of every panel, once
+    for ax in axes[0]:
+        for h, label in zip(*ax.get_legend_handles_labels()):
+            if label not in labels:
+                handles.append(h)
+                labels.append(label)
     fig.legend(handles, labels, loc="lower center", ncol=math.ceil(len(labels) / 2),
                fontsize=8, frameon=False)
     fig.tight_layout(rect=(0, 0.1, 1, 1))
     os.makedirs(image_dir, exist_ok=True)
-    out = os.path.join(image_dir, "convergence.png")
+    out = os.path.join(image_dir, image_name + ".png")
     fig.savefig(out, dpi=110)
     print("wrote", out)
 
