@@ -41,6 +41,11 @@ target_link_libraries(metric_smoothing_bench PRIVATE aftmesh::metric CLI11::CLI1
 target_include_directories(metric_smoothing_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 aftmesh_set_warnings(metric_smoothing_bench)
 
+# The UGAWG 2D analytic metrics: iterated remeshing of the unit square and its conformity (#7).
+add_executable(remesh_analytic_bench remesh_analytic_bench.cpp)
+target_link_libraries(remesh_analytic_bench PRIVATE aftmesh::remesh aftmesh::solver_io CLI11::CLI11)
+aftmesh_set_warnings(remesh_analytic_bench)
+
 # P1 interpolation error on solution-adapted meshes against N, and on uniform ones (#7 point 6).
 add_executable(convergence_study convergence_study.cpp)
 target_link_libraries(convergence_study PRIVATE aftmesh::remesh CLI11::CLI11)

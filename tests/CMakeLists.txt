@@ -18,7 +18,8 @@ aftmesh_add_test(metric_tests metric metric/mesh_parameters_test.cpp
   metric/mesh_control_test.cpp
   metric/recovery_test.cpp metric/smoothing_test.cpp metric/error_metric_test.cpp
   metric/gradation_test.cpp metric/solution_metric_test.cpp)
-aftmesh_add_test(remesh_tests remesh remesh/quality_test.cpp remesh/aft2d_test.cpp)
+aftmesh_add_test(remesh_tests remesh remesh/quality_test.cpp remesh/aft2d_test.cpp
+  remesh/remesh_test.cpp)
 target_compile_definitions(remesh_tests PRIVATE AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
 target_sources(remesh_tests PRIVATE remesh/fuzz_regressions_test.cpp)
 target_compile_definitions(remesh_tests PRIVATE
@@ -146,6 +147,17 @@ endif()
 set_tests_properties(solver_io.dolfinx_check PROPERTIES LABELS solver_io TIMEOUT 300
   SKIP_RETURN_CODE 77 SKIP_REGULAR_EXPRESSION "dolfinx_check: SKIP")
 
+# #7 point 5: aftmesh adapt drives the dolfinx case (cases/dolfinx-boundary-layer) for 6
+# iterations and its error against the exact solution must fall at each (check_errors.py).
+# Skipped (77) where dolfinx is missing.
+if(dolfinx_python)
+  add_test(NAME case.dolfinx_boundary_layer
+    COMMAND ${PROJECT_SOURCE_DIR}/cases/dolfinx-boundary-layer/run_loop.sh $<TARGET_FILE:aftmesh>
+      ${dolfinx_python} ${CMAKE_CURRENT_BINARY_DIR}/dolfinx-boundary-layer)
+  set_tests_properties(case.dolfinx_boundary_layer PROPERTIES LABELS app TIMEOUT 900
+    SKIP_RETURN_CODE 77)
+endif()
+
 # CGNS (cgns.hpp): the tests also write files with the raw CGNS API (layouts of other tools),
 # and cgnscheck (cgns-convert) checks what cgns_sample writes; skipped (exit 77) without it.
 target_sources(solver_io_tests PRIVATE solver_io/cgns_test.cpp)
@@ -162,12 +174,20 @@ set_tests_properties(solver_io.cgnscheck PROPERTIES LABELS solver_io TIMEOUT 120
   SKIP_RETURN_CODE 77)
 
 add_executable(cli_tests app/cli_test.cpp app/cases_test.cpp)
-target_sources(cli_tests PRIVATE app/convert_test.cpp app/metric_cmd_test.cpp app/inspect_test.cpp)
+target_sources(cli_tests PRIVATE app/convert_test.cpp app/metric_cmd_test.cpp app/inspect_test.cpp
+  app/remesh_cmd_test.cpp)
 target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE AFTMESH_EXECUTABLE="$<TARGET_FILE:aftmesh>"
   AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
 aftmesh_set_warnings(cli_tests)
 add_dependencies(cli_tests aftmesh)
+# aftmesh adapt runs fake_solver, a stand-in for a solver that reads a mesh, writes a solution.
+add_executable(fake_solver app/fake_solver.cpp)
+target_link_libraries(fake_solver PRIVATE aftmesh::solver_io)
+aftmesh_set_warnings(fake_solver)
+target_sources(cli_tests PRIVATE app/adapt_test.cpp)
+target_compile_definitions(cli_tests PRIVATE AFTMESH_FAKE_SOLVER="$<TARGET_FILE:fake_solver>")
+add_dependencies(cli_tests fake_solver)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
 
 # The stress suite (#11): random domains, size fields and solutions, each run in a child
