@@ -45,3 +45,8 @@ aftmesh_set_warnings(metric_smoothing_bench)
 add_executable(remesh_analytic_bench remesh_analytic_bench.cpp)
 target_link_libraries(remesh_analytic_bench PRIVATE aftmesh::remesh aftmesh::solver_io CLI11::CLI11)
 aftmesh_set_warnings(remesh_analytic_bench)
+
+# P1 interpolation error on solution-adapted meshes against N, and on uniform ones (#7 point 6).
+add_executable(convergence_study convergence_study.cpp)
+target_link_libraries(convergence_study PRIVATE aftmesh::remesh CLI11::CLI11)
+aftmesh_set_warnings(convergence_study)
