@@ -44,6 +44,11 @@ void print_report(const RemeshReport& r) {
   std::printf("  old: %zu vertices, %zu triangles\n", r.old_vertices, r.old_cells);
   std::printf("  new: %zu vertices, %zu triangles, %zu boundary sides (%zu fixed points)\n",
               r.new_vertices, r.new_cells, r.boundary_sides, r.fixed_points);
+  if (std::abs(r.new_area - r.old_area) > 1e-12 * std::abs(r.old_area))
+    std::printf(
+        "  area: %.12g, old %.12g (%+.3g%%: the new boundary cuts across old nodes where "
+        "it turns by less than the corner angle)\n",
+        r.new_area, r.old_area, 100 * (r.new_area - r.old_area) / r.old_area);
   std::printf(
       "  time (s): metric %.3f, background mesh %.3f, boundary %.3f, advancing front %.3f, "
       "improvement %.3f, transfer %.3f, conformity %.3f\n",

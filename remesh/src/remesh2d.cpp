@@ -104,6 +104,13 @@ RemeshResult<2> remesh_in(const Mesh2& old, const BackgroundMesh<2>& located,
   Boundary2 boundary = discretize_boundary(domain, field, o.limits);
   report.warnings = boundary.warnings;
   report.boundary_sides = boundary.front.sides.size();
+  report.new_area = boundary.area;
+  for (Id c = 0; c < located.mesh().num_cells(); ++c) {
+    const auto v = located.mesh().cell(c);
+    report.old_area +=
+        signed_measure<2>({located.mesh().point_data(v[0]), located.mesh().point_data(v[1]),
+                           located.mesh().point_data(v[2])});
+  }
   report.seconds_boundary = seconds_since(clock);
 
   Aft2Options aft;

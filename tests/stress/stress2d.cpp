@@ -21,6 +21,7 @@
 #include <aftmesh/remesh/aft2d.hpp>
 #include <aftmesh/remesh/domain2d.hpp>
 #include <aftmesh/remesh/improve2d.hpp>
+#include <aftmesh/remesh/remesh.hpp>
 
 #include <CLI/CLI.hpp>
 #include <array>
@@ -239,6 +240,31 @@ Outcome run_case(std::uint64_t seed, int k, bool verbose, double max_triangles) 
         return out;
       }
     }
+    // The mesh remeshed to that metric (#7): valid, the same area, the field carried over
+    // finite.
+    RemeshOptions ro;
+    ro.transfer = r.chance(0.5) ? TransferMode::bounded : TransferMode::linear;
+    ro.spline_boundary = r.chance(0.2);
+    ro.corner_angle = r.between(5, 30);
+    ro.limits.max_triangles = max_triangles;
+    out.stage = "remesh (" + solution_kind + ") of " + std::to_string(m.num_verts()) + " vertices";
+    const RemeshResult<2> remeshed = remesh<2>(m, metric, ro, "stress.h5");
+    CheckOptions again;
+    // The area the new boundary encloses (new sides cut across old boundary nodes that turn
+    // by less than the corner angle, and a spline bulges).
+    again.expected_measure = remeshed.report.new_area;
+    const MeshCheck c2 = check_mesh(remeshed.mesh, again);
+    if (!c2.ok()) {
+      out.code = kInvalid;
+      out.message = "invalid remeshed mesh: " + c2.summary();
+      return out;
+    }
+    for (double value : remeshed.mesh.vert_field("u")->values)
+      if (!std::isfinite(value)) {
+        out.code = kInvalid;
+        out.message = "the transferred field is not finite";
+        return out;
+      }
   } catch (const InputError& e) {
     out.code = kClearError;
     out.message = e.message();

@@ -63,6 +63,10 @@ MetricConformity metric_conformity(const SimplexMesh<Dim>& mesh, const SizeField
 struct RemeshReport {
   std::size_t old_vertices = 0, old_cells = 0, new_vertices = 0, new_cells = 0;
   std::size_t boundary_sides = 0, fixed_points = 0;  // of the new boundary
+  // The areas the old cells and the new boundary enclose: equal for polygonal boundaries
+  // (straight between fixed points); smaller where new sides cut across old boundary nodes
+  // that turn by less than the corner angle.
+  double old_area = 0, new_area = 0;
   // Seconds per stage.
   double seconds_metric = 0, seconds_background = 0, seconds_boundary = 0, seconds_generation = 0,
          seconds_improvement = 0, seconds_transfer = 0, seconds_conformity = 0;
