@@ -385,8 +385,11 @@ std::size_t collapse_pass(Mesh2& m, VertexTransforms& tv, double limit, double l
       if (t[0] == k || t[1] == k || t[2] == k) continue;  // removed with the side
       for (Id& w : t)
         if (w == r) w = k;
+      // The quality guard in the metric (T of the new cell): in physical space every cell of
+      // a stretched mesh is "poor", and no collapse would pass.
+      const Matrix<2> tc = tv.cell(t.data());
       ok = positive(m, t[0], t[1], t[2]) &&
-           mean_ratio(m.point(t[0]), m.point(t[1]), m.point(t[2])) > 0.3;
+           mean_ratio(tc * m.point(t[0]), tc * m.point(t[1]), tc * m.point(t[2])) > 0.3;
       for (int q = 0; q < 3 && ok; ++q)
         if (t[q] != k) ok = tv.length(m, k, t[q]) < longest;
     }
