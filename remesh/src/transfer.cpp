@@ -81,6 +81,10 @@ BackgroundMesh<Dim> background_of(const SimplexMesh<Dim>& old,
   cells.cell_marker = old.cell_marker;
   cells.facet2vert = old.facet2vert;
   cells.facet_marker = old.facet_marker;
+  if (!metric.empty() && metric.size() != std::size_t(old.num_verts()))
+    throw InputError(source, "",
+                     std::to_string(metric.size()) + " metric values for " +
+                         std::to_string(old.num_verts()) + " vertices");
   std::vector<NodalMetric<Dim>> nodal(old.num_verts());
   for (Id v = 0; v < old.num_verts(); ++v) {
     if (metric.empty()) {
@@ -94,10 +98,6 @@ BackgroundMesh<Dim> background_of(const SimplexMesh<Dim>& old,
     const Matrix<Dim> log_m = log_spd<Dim>(metric[v]);
     nodal[v] = {transformation_from_log_metric<Dim>(log_m), log_m};
   }
-  if (!metric.empty() && metric.size() != std::size_t(old.num_verts()))
-    throw InputError(source, "",
-                     std::to_string(metric.size()) + " metric values for " +
-                         std::to_string(old.num_verts()) + " vertices");
   return BackgroundMesh<Dim>(std::move(cells), std::move(nodal), source,
                              BackgroundMesh<Dim>::Orientation::normalize);
 }
