@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <tuple>
 #include <vector>
@@ -293,7 +294,20 @@ std::size_t split_pass(Mesh2& m, const SizeField<2>& field, VertexTransforms& tv
       if (d == no_id || d < c || m.marker_of_cell(c) != m.marker_of_cell(d)) continue;
       const double l =
           tv.length(m, m.cell2vert[3 * c + (i + 1) % 3], m.cell2vert[3 * c + (i + 2) % 3]);
-      if (l > limit) longest.emplace_back(-l, c, i);
+      if (!(l > limit)) continue;
+      if (tv.integrated) {
+        // Split only where the halves are nearer the unit length than the side: where the
+        // metric's length grows faster than the Euclidean one (a chord across a curved layer),
+        // halving a side of length 1.8 leaves two of 0.5.
+        const Id a = m.cell2vert[3 * c + (i + 1) % 3], b = m.cell2vert[3 * c + (i + 2) % 3];
+        const Vec mid = 0.5 * (m.point(a) + m.point(b));
+        Id h = tv.where[a];
+        const double la = edge_metric_length<2>(m.point(a), mid, field, &h);
+        const double lb = edge_metric_length<2>(mid, m.point(b), field, &h);
+        auto off = [](double x) { return std::max(x, 1 / x); };
+        if (!(std::max(off(la), off(lb)) < off(l))) continue;
+      }
+      longest.emplace_back(-l, c, i);
     }
   std::sort(longest.begin(), longest.end());
   // One split per cell per pass. New cells are never in `longest`, but they can be the
@@ -339,12 +353,16 @@ std::size_t split_pass(Mesh2& m, const SizeField<2>& field, VertexTransforms& tv
   return splits;
 }
 
-// One pass of collapsing: sides shorter than `limit` in the metric, shortest first; an interior
-// end point is merged into the other end when every triangle left stays positive, no new side
-// is longer than `longest` and no triangle worse than mean ratio 0.3 appears. A vertex takes
-// part in one collapse per pass. Returns the collapses.
-std::size_t collapse_pass(Mesh2& m, VertexTransforms& tv, double limit, double longest,
-                          std::vector<bool>& fixed) {
+// One pass of collapsing: sides shorter than `limit` in the metric, shortest first, are
+// collapsed to one vertex when every triangle left stays positive, no new side is longer than
+// `longest` and no triangle worse than mean ratio 0.3 in the metric appears. The vertex left
+// is placed at either end or, when both ends are interior, at the midpoint: of these, where
+// its longest side is shortest. In a layer of a curved anisotropic metric (polar1-2d), a
+// side's length grows like the square of its Euclidean length, and only the midpoint keeps
+// the sides left in the band. A vertex takes part in one collapse per pass. Returns the
+// collapses.
+std::size_t collapse_pass(Mesh2& m, const SizeField<2>& field, VertexTransforms& tv, double limit,
+                          double longest, std::vector<bool>& fixed) {
   std::vector<std::tuple<double, Id, Id>> shortest;
   for (Id c = 0; c < m.num_cells(); ++c)
     for (int i = 0; i < 3; ++i) {
@@ -365,35 +383,65 @@ std::size_t collapse_pass(Mesh2& m, VertexTransforms& tv, double limit, double l
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
   };
+  // The longest side at k once r is merged into it, k at its current place (T there in tv);
+  // infinity when a triangle left would be inverted or worse than 0.3 in the metric.
+  auto worst_side = [&](Id r, Id k) {
+    double worst = 0;
+    for (const Id v : {r, k})
+      for (Id j = vc.offsets[v]; j < vc.offsets[v + 1]; ++j) {
+        std::array<Id, 3> t{m.cell2vert[3 * vc.cells[j]], m.cell2vert[3 * vc.cells[j] + 1],
+                            m.cell2vert[3 * vc.cells[j] + 2]};
+        int has = 0;
+        for (Id& w : t) {
+          has += w == r || w == k;
+          if (w == r) w = k;
+        }
+        if (has == 2) continue;  // removed with the side
+        // The quality guard in the metric (T of the new cell): in physical space every cell of
+        // a stretched mesh is "poor", and no collapse would pass.
+        const Matrix<2> tc = tv.cell(t.data());
+        if (!positive(m, t[0], t[1], t[2]) ||
+            !(mean_ratio(tc * m.point(t[0]), tc * m.point(t[1]), tc * m.point(t[2])) > 0.3))
+          return std::numeric_limits<double>::infinity();
+        for (Id w : t)
+          if (w != k) worst = std::max(worst, tv.length(m, k, w));
+      }
+    return worst;
+  };
   std::size_t collapses = 0;
   for (const auto& [length, a, b] : shortest) {
     const Id r = fixed[a] ? b : a, k = fixed[a] ? a : b;  // r goes, k stays
     ring(r, ring_r);
+    ring(k, ring_k);
     bool free = true;
     for (Id w : ring_r) free = free && !locked[w];
+    for (Id w : ring_k) free = free && !locked[w];
     if (!free) continue;
     // Link condition: r and k share exactly the two vertices opposite their side.
-    ring(k, ring_k);
     std::size_t common = 0;
     for (Id w : ring_r)
       if (w != r && w != k && std::binary_search(ring_k.begin(), ring_k.end(), w)) ++common;
     if (common != 2) continue;
-    bool ok = true;
-    for (Id j = vc.offsets[r]; j < vc.offsets[r + 1] && ok; ++j) {
-      std::array<Id, 3> t{m.cell2vert[3 * vc.cells[j]], m.cell2vert[3 * vc.cells[j] + 1],
-                          m.cell2vert[3 * vc.cells[j] + 2]};
-      if (t[0] == k || t[1] == k || t[2] == k) continue;  // removed with the side
-      for (Id& w : t)
-        if (w == r) w = k;
-      // The quality guard in the metric (T of the new cell): in physical space every cell of
-      // a stretched mesh is "poor", and no collapse would pass.
-      const Matrix<2> tc = tv.cell(t.data());
-      ok = positive(m, t[0], t[1], t[2]) &&
-           mean_ratio(tc * m.point(t[0]), tc * m.point(t[1]), tc * m.point(t[2])) > 0.3;
-      for (int q = 0; q < 3 && ok; ++q)
-        if (t[q] != k) ok = tv.length(m, k, t[q]) < longest;
+    // The places tried for k: where it is, and, when it is interior, at r and between them.
+    const Vec at_k = m.point(k), at_r = m.point(r);
+    const Matrix<2> t_k = tv.t[k];
+    const Id where_k = tv.where[k];
+    Vec best_at = at_k;
+    double best = worst_side(r, k);
+    if (!fixed[k])
+      for (const Vec& p : {Vec(0.5 * (at_k + at_r)), at_r}) {
+        m.point(k) = p;
+        tv.hint = where_k;
+        tv.set(m, field, k);
+        if (const double w = worst_side(r, k); w < best) best = w, best_at = p;
+      }
+    if (!(best < longest)) {
+      m.point(k) = at_k, tv.t[k] = t_k, tv.where[k] = where_k;
+      continue;
     }
-    if (!ok) continue;
+    m.point(k) = best_at;
+    tv.hint = where_k;
+    tv.set(m, field, k);
     for (Id j = vc.offsets[r]; j < vc.offsets[r + 1]; ++j) {
       const Id c = vc.cells[j];
       bool has_k = false;
@@ -406,6 +454,7 @@ std::size_t collapse_pass(Mesh2& m, VertexTransforms& tv, double limit, double l
       }
     }
     for (Id w : ring_r) locked[w] = true;
+    for (Id w : ring_k) locked[w] = true;
     ++collapses;
   }
   if (collapses == 0) return 0;
@@ -552,6 +601,106 @@ std::size_t optimize_worst(Mesh2& m, const VertexTransforms& tv, const std::vect
   return moved;
 }
 
+// Shape optimization in the metric (#7; a departure from 17.3.12, after the metric spring
+// smoothing): an interior vertex of a cell whose mean ratio in the metric is below `below`
+// moves to raise the sum of its star's mean ratios (T of each cell the mean of its vertices'),
+// the star's worst never falling. A compass search in the metric at the vertex (eight
+// directions, steps from 0.1 of the unit length, halved when none helps): in a stretched
+// star a physical step is either too long across or too short along. A move is kept when the
+// star stays positive (exact test) and no more of its sides leave [1/sqrt2, sqrt2]. Where the
+// metric's axes turn quickly (a curved layer) straight sides cannot give the unit triangles
+// the springs aim at, and the springs alone leave the cells flatter than they need be.
+std::size_t optimize_shapes(Mesh2& m, VertexTransforms& tv, const SizeField<2>& field,
+                            const std::vector<bool>& fixed, double below, int sweeps) {
+  const VertexCells vc(m);
+  std::vector<Id> ring;
+  auto star = [&](Id v, double& sum, double& worst) {
+    sum = 0, worst = 1;
+    for (Id j = vc.offsets[v]; j < vc.offsets[v + 1]; ++j) {
+      const Id* w = &m.cell2vert[3 * vc.cells[j]];
+      const Matrix<2> t = tv.cell(w);
+      const double q = mean_ratio(t * m.point(w[0]), t * m.point(w[1]), t * m.point(w[2]));
+      sum += q;
+      worst = std::min(worst, q);
+    }
+  };
+  auto out_of_band = [&](Id v) {
+    int out = 0;
+    for (Id w : ring) {
+      const double l = tv.length(m, v, w);
+      out += l < std::sqrt(0.5) || l > std::sqrt(2.0);
+    }
+    return out;
+  };
+  Vec directions[8];
+  for (int d = 0; d < 8; ++d)
+    directions[d] = Vec(std::cos(d * std::numbers::pi / 4), std::sin(d * std::numbers::pi / 4));
+  std::size_t moved = 0;
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    std::size_t moved_now = 0;
+    for (Id v = 0; v < m.num_verts(); ++v) {
+      if (fixed[v] || vc.offsets[v] == vc.offsets[v + 1]) continue;
+      double sum0, worst0;
+      star(v, sum0, worst0);
+      if (worst0 >= below || worst0 <= 0) continue;
+      ring.clear();
+      for (Id j = vc.offsets[v]; j < vc.offsets[v + 1]; ++j)
+        for (int k = 0; k < 3; ++k)
+          if (const Id w = m.cell2vert[3 * vc.cells[j] + k]; w != v) ring.push_back(w);
+      std::sort(ring.begin(), ring.end());
+      ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+      const int out0 = out_of_band(v);
+      const Vec start = m.point(v);
+      const Matrix<2> t_start = tv.t[v];
+      const Id where_start = tv.where[v];
+      const Matrix<2> inverse = t_start.inverse();  // metric steps to physical ones
+      double best = sum0, step = 0.1;
+      Vec at = start;
+      for (int it = 0; it < 30 && step > 1e-3; ++it) {
+        bool better = false;
+        for (const Vec& d : directions) {
+          m.point(v) = at + step * (inverse * d);
+          double sum, worst;
+          star(v, sum, worst);
+          if (worst >= worst0 && sum > best + 1e-9) {
+            best = sum;
+            at = m.point(v);
+            better = true;
+          }
+        }
+        if (!better) step *= 0.5;
+      }
+      if (at == start) {
+        m.point(v) = start;
+        continue;
+      }
+      m.point(v) = at;
+      tv.hint = where_start;
+      tv.set(m, field, v);
+      bool ok = true;
+      for (Id j = vc.offsets[v]; j < vc.offsets[v + 1] && ok; ++j) {
+        const Id* w = &m.cell2vert[3 * vc.cells[j]];
+        ok = positive(m, w[0], w[1], w[2]);
+      }
+      if (ok) {
+        double sum, worst;
+        star(v, sum, worst);  // with T where v is now
+        ok = worst >= std::min(worst0, 0.3) && sum > sum0 && out_of_band(v) <= out0;
+      }
+      if (!ok) {
+        m.point(v) = start;
+        tv.t[v] = t_start;
+        tv.where[v] = where_start;
+      } else {
+        ++moved_now;
+      }
+    }
+    moved += moved_now;
+    if (moved_now == 0) break;
+  }
+  return moved;
+}
+
 // Metric spring smoothing (#7; a departure from 17.3.12's spring smoothing, which moves a
 // vertex to its neighbours' centroid and so, in a strongly graded anisotropic metric, drags it
 // towards the coarse side): every side is a spring of rest length 1 in the metric, and an
@@ -637,7 +786,8 @@ ImproveStats conform_to_metric_2d(Mesh2& m, const SizeField<2>& field, int round
   tv.integrated = &field;
   for (int round = 0; round < rounds; ++round) {
     const std::size_t splits = split_pass(m, field, tv, std::sqrt(2.0), n, fixed);
-    const std::size_t collapses = collapse_pass(m, tv, std::sqrt(0.5), std::sqrt(2.0), fixed);
+    const std::size_t collapses =
+        collapse_pass(m, field, tv, std::sqrt(0.5), std::sqrt(2.0), fixed);
     if (collapses > 0) n = cell_neighbours(m);
     const std::size_t swaps = swap_with(m, tv, n, 8 * std::size_t(m.num_cells()));
     const std::size_t moves = metric_smooth(m, tv, field, fixed, 5);
@@ -650,6 +800,9 @@ ImproveStats conform_to_metric_2d(Mesh2& m, const SizeField<2>& field, int round
   // The worst angles last, as improve_mesh_2d does (a compass search per vertex): polar2-2d
   // from a mean quality of 0.948 to 0.952 (bench/remesh_analytic_bench).
   stats.moves += optimize_worst(m, tv, fixed, 40.0 * std::numbers::pi / 180, 3);
+  // Then the shapes in the metric (optimize_shapes): polar1-2d from a mean quality of 0.83 to
+  // 0.85, polar2-2d from 0.953 to 0.964 (bench/remesh_analytic_bench).
+  stats.moves += optimize_shapes(m, tv, field, fixed, 0.99, 8);
   return stats;
 }
 
@@ -693,7 +846,7 @@ ImproveStats improve_mesh_2d(Mesh2& m, const SizeField<2>& field, std::vector<Id
   }
   std::size_t collapses = 0;
   for (int pass = 0; pass < 4; ++pass) {
-    const std::size_t c = collapse_pass(m, tv, std::sqrt(0.5), std::sqrt(2.0), fixed);
+    const std::size_t c = collapse_pass(m, field, tv, std::sqrt(0.5), std::sqrt(2.0), fixed);
     collapses += c;
     if (c == 0) break;
   }
