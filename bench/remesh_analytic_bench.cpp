@@ -13,6 +13,7 @@
 #include <aftmesh/solver_io/mesh_file.hpp>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -78,6 +79,9 @@ int main(int argc, char** argv) {
     std::size_t vertices, cells;
     double seconds;
     const Case* k;
+    // Over passes 3 to the last (iterating, the figures wander a little from pass to pass):
+    // the lowest and highest share in range and mean quality.
+    double low_in_range = 1, high_in_range = 0, low_quality = 1, high_quality = 0;
   };
   std::vector<Row> rows;
   if (!out.empty()) std::filesystem::create_directories(out);
@@ -91,6 +95,7 @@ int main(int argc, char** argv) {
     options.improve = !no_improve;
     Mesh2 mesh = initial;
     MetricConformity c;
+    double low_in_range = 1, high_in_range = 0, low_quality = 1, high_quality = 0;
     const double t0 = bench::wall_seconds();
     for (int pass = 0; pass < passes; ++pass) {
       const double p0 = bench::wall_seconds();
@@ -107,6 +112,12 @@ int main(int argc, char** argv) {
       }
       mesh = std::move(r.mesh);
       c = metric_conformity(mesh, *field);
+      if (pass >= 2 || pass + 1 == passes) {
+        low_in_range = std::min(low_in_range, c.in_range_fraction());
+        high_in_range = std::max(high_in_range, c.in_range_fraction());
+        low_quality = std::min(low_quality, c.mean_quality);
+        high_quality = std::max(high_quality, c.mean_quality);
+      }
       std::printf(
           "%-12s pass %d: %6u vertices %7u triangles  in range %6.2f%%  quality mean %.3f min "
           "%.3f  length [%.3f, %.3f]  %.2f s\n",
@@ -138,7 +149,8 @@ int main(int argc, char** argv) {
                     count[i][1], count[i][2], count[i][3]);
     }
     rows.push_back({name, c, std::size_t(mesh.num_verts()), std::size_t(mesh.num_cells()),
-                    bench::wall_seconds() - t0, &k});
+                    bench::wall_seconds() - t0, &k, low_in_range, high_in_range, low_quality,
+                    high_quality});
     if (!out.empty()) {
       std::string file = name;
       for (char& ch : file)
@@ -155,6 +167,12 @@ int main(int argc, char** argv) {
                 r.name.c_str(), r.vertices, r.cells, 100 * r.c.in_range_fraction(),
                 r.c.mean_quality, r.c.min_quality, r.seconds, 100 * r.k->floor_in_range,
                 r.k->floor_quality, ok ? "met" : "NOT MET", r.k->bamg);
+  }
+  if (passes > 3) {
+    std::printf("\nover passes 3 to %d (each on the previous mesh):\n", passes);
+    for (const Row& r : rows)
+      std::printf("%-12s in range %6.2f%% to %6.2f%%, mean quality %.3f to %.3f\n", r.name.c_str(),
+                  100 * r.low_in_range, 100 * r.high_in_range, r.low_quality, r.high_quality);
   }
   return 0;
 }

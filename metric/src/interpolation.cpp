@@ -3,35 +3,67 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 
 namespace aftmesh {
 
-// 2 x 2: Eigen's closed form (computeDirect), several times faster than the QR iteration and
-// as accurate for 2 x 2 (not for 3 x 3, which keeps the iteration). Every background-mesh query
-// with log-Euclidean interpolation takes one exponential (#7: a fifth of a remesh's time).
-template <int Dim>
-Eigen::SelfAdjointEigenSolver<Matrix<Dim>> eigen_of(const Matrix<Dim>& m) {
-  Eigen::SelfAdjointEigenSolver<Matrix<Dim>> eig;
-  if constexpr (Dim == 2) {
-    eig.computeDirect(m);
-  } else {
-    eig.compute(m);
-  }
-  return eig;
+namespace {
+
+// 2 x 2 in closed form, no eigenvectors (#7: every background-mesh query with log-Euclidean
+// interpolation takes one exponential, a fifth of a remesh's time with Eigen's closed-form
+// eigen decomposition). A symmetric S = a I + B with B traceless has the eigenvalues a +- mu,
+// mu = sqrt(((s00 - s11) / 2)^2 + s01^2), and B^2 = mu^2 I, so
+//   exp(S) = e^a (cosh(mu) I + sinh(mu) / mu B),
+//   log(S) = (log l1 + log l2) / 2 I + (log l1 - log l2) / (2 mu) B   (S positive definite),
+// with l1 = a + mu and l2 = det S / l1 (no cancellation in a - mu when S is stretched).
+Matrix<2> log_spd_2x2(const Matrix<2>& m) {
+  const double a = 0.5 * (m(0, 0) + m(1, 1)), d = 0.5 * (m(0, 0) - m(1, 1)), o = m(0, 1);
+  const double mu = std::sqrt(d * d + o * o);
+  const double l1 = a + mu, l2 = (m(0, 0) * m(1, 1) - o * o) / l1;
+  const double log1 = std::log(l1), log2 = std::log(l2);
+  // (log l1 - log l2) / (2 mu) = atanh(mu / a) / mu, by its series where mu / a is small.
+  const double x = mu / a;
+  const double f = x < 1e-4 ? (1 + x * x / 3) / a : (log1 - log2) / (2 * mu);
+  const double c = 0.5 * (log1 + log2);
+  Matrix<2> r;
+  r << c + f * d, f * o, f * o, c - f * d;
+  return r;
 }
+
+Matrix<2> exp_symmetric_2x2(const Matrix<2>& s) {
+  const double a = 0.5 * (s(0, 0) + s(1, 1)), d = 0.5 * (s(0, 0) - s(1, 1)), o = s(0, 1);
+  const double mu = std::sqrt(d * d + o * o), e = std::exp(a);
+  // cosh(mu) and sinh(mu) / mu from one expm1 (no cancellation for small mu).
+  const double x = std::expm1(mu), big = 1 + x;
+  const double ch = 0.5 * (big + 1 / big),
+               sh = mu < 1e-4 ? 1 + mu * mu / 6 : 0.5 * (x + x / big) / mu;
+  Matrix<2> r;
+  r << e * (ch + sh * d), e * sh * o, e * sh * o, e * (ch - sh * d);
+  return r;
+}
+
+}  // namespace
 
 template <int Dim>
 Matrix<Dim> log_spd(const Matrix<Dim>& m) {
-  const Eigen::SelfAdjointEigenSolver<Matrix<Dim>> eig = eigen_of<Dim>(m);
-  return eig.eigenvectors() * eig.eigenvalues().array().log().matrix().asDiagonal() *
-         eig.eigenvectors().transpose();
+  if constexpr (Dim == 2) {
+    return log_spd_2x2(m);
+  } else {
+    const Eigen::SelfAdjointEigenSolver<Matrix<Dim>> eig(m);
+    return eig.eigenvectors() * eig.eigenvalues().array().log().matrix().asDiagonal() *
+           eig.eigenvectors().transpose();
+  }
 }
 
 template <int Dim>
 Matrix<Dim> exp_symmetric(const Matrix<Dim>& s) {
-  const Eigen::SelfAdjointEigenSolver<Matrix<Dim>> eig = eigen_of<Dim>(s);
-  return eig.eigenvectors() * eig.eigenvalues().array().exp().matrix().asDiagonal() *
-         eig.eigenvectors().transpose();
+  if constexpr (Dim == 2) {
+    return exp_symmetric_2x2(s);
+  } else {
+    const Eigen::SelfAdjointEigenSolver<Matrix<Dim>> eig(s);
+    return eig.eigenvectors() * eig.eigenvalues().array().exp().matrix().asDiagonal() *
+           eig.eigenvectors().transpose();
+  }
 }
 
 template <int Dim>

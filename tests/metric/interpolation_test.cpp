@@ -64,6 +64,46 @@ TEST(Interpolation, LogAndExpAreInverse) {
   }
 }
 
+// The 2 x 2 closed forms (no eigenvectors) against the exact log of M = T^T T built from known
+// spacings and angle, isotropic to stretched 10^7 in spacing: as accurate as Eigen's
+// decomposition (a stretched M holds its small eigenvalue only to eps times the large one, so
+// neither is exact there), and exp exact to round-off on any symmetric matrix.
+TEST(Interpolation, ClosedForm2x2IsAsAccurateAsTheEigenDecomposition) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> log_h(-5, 2), angle(0, M_PI), unit(0, 1);
+  auto by_eigen = [](const Matrix<2>& m, auto f) {
+    Eigen::SelfAdjointEigenSolver<Matrix<2>> eig(m);
+    return Matrix<2>(eig.eigenvectors() * eig.eigenvalues().unaryExpr(f).asDiagonal() *
+                     eig.eigenvectors().transpose());
+  };
+  for (int t = 0; t < 500; ++t) {
+    const double h1 = std::pow(10.0, log_h(rng));
+    // A quarter isotropic or nearly so (ratio 1 + 1e-7: the series branch), the rest any.
+    const double h2 = t % 4 == 0 ? h1 * (1 + (t % 8 ? 1e-7 : 0.0)) : std::pow(10.0, log_h(rng));
+    const double a = angle(rng);
+    const Matrix<2> tt = t_of(h1, h2, a);
+    const Matrix<2> m = tt.transpose() * tt;
+    Matrix<2> r;
+    r << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+    const Matrix<2> exact =
+        r * Vector<2>(-2 * std::log(h1), -2 * std::log(h2)).asDiagonal() * r.transpose();
+    const double eigen_error = (by_eigen(m, [](double x) { return std::log(x); }) - exact).norm();
+    const Matrix<2> log_m = log_spd<2>(m);
+    EXPECT_LT((log_m - exact).norm(), 10 * eigen_error + 1e-12 * (1 + exact.norm()))
+        << "test " << t << ": spacings " << h1 << ", " << h2;
+    // Back again: T from log M is the symmetric square root of M.
+    const Matrix<2> back = transformation_from_log_metric<2>(log_m);
+    EXPECT_LT((back * back - m).norm(), 1e-9 * m.norm()) << "test " << t;
+    // exp of a symmetric matrix of any sign, tiny ones too.
+    const double scale = t % 5 == 0 ? 1e-6 : 3;
+    Matrix<2> s;
+    s << scale * (2 * unit(rng) - 1), scale * (2 * unit(rng) - 1), 0, scale * (2 * unit(rng) - 1);
+    s(1, 0) = s(0, 1);
+    const Matrix<2> expected_e = by_eigen(s, [](double x) { return std::exp(x); });
+    EXPECT_LT((exp_symmetric<2>(s) - expected_e).norm(), 1e-12 * expected_e.norm()) << "test " << t;
+  }
+}
+
 bool psd(const Matrix<2>& m, double tol) {
   Eigen::SelfAdjointEigenSolver<Matrix<2>> eig(m);
   return eig.eigenvalues()[0] >= -tol;
