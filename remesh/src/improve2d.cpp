@@ -712,10 +712,14 @@ std::size_t metric_smooth(Mesh2& m, VertexTransforms& tv, const SizeField<2>& fi
   const VertexCells vc(m);
   std::size_t moves = 0;
   std::vector<Id> ring;
+  std::vector<double> lengths;
+  // The star's energy from its sides' lengths (in `lengths`, ring order) and its worst cell.
   auto star = [&](Id v, double& energy, double& worst) {
     energy = 0;
+    lengths.clear();
     for (Id w : ring) {
       const double l = tv.simpson_length(m, field, v, w);
+      lengths.push_back(l);
       energy += (l - 1) * (l - 1);
     }
     worst = 1;
@@ -729,10 +733,14 @@ std::size_t metric_smooth(Mesh2& m, VertexTransforms& tv, const SizeField<2>& fi
       worst = std::min(worst, mean_ratio(t * m.point(w[0]), t * m.point(w[1]), t * m.point(w[2])));
     }
   };
+  // Only vertices whose star changed in the last sweep are looked at again (all at first):
+  // the later sweeps move a few vertices, and each look costs a size-field query per side.
+  std::vector<char> active(m.num_verts(), 1), next(m.num_verts(), 0);
   for (int it = 0; it < iterations; ++it) {
     std::size_t moved = 0;
+    std::fill(next.begin(), next.end(), 0);
     for (Id v = 0; v < m.num_verts(); ++v) {
-      if (fixed[v] || vc.offsets[v] == vc.offsets[v + 1]) continue;
+      if (!active[v] || fixed[v] || vc.offsets[v] == vc.offsets[v + 1]) continue;
       ring.clear();
       for (Id j = vc.offsets[v]; j < vc.offsets[v + 1]; ++j)
         for (int k = 0; k < 3; ++k)
@@ -745,10 +753,8 @@ std::size_t metric_smooth(Mesh2& m, VertexTransforms& tv, const SizeField<2>& fi
       const Matrix<2> t_start = tv.t[v];
       const Id cell_start = tv.where[v];
       Vec step = Vec::Zero();
-      for (Id w : ring) {
-        const double l = tv.simpson_length(m, field, v, w);
-        if (l > 0) step += (1 - 1 / l) * (m.point(w) - start);
-      }
+      for (std::size_t i = 0; i < ring.size(); ++i)
+        if (lengths[i] > 0) step += (1 - 1 / lengths[i]) * (m.point(ring[i]) - start);
       step /= double(ring.size());
       bool kept = false;
       for (double relax : {0.5, 0.25}) {
@@ -768,10 +774,13 @@ std::size_t metric_smooth(Mesh2& m, VertexTransforms& tv, const SizeField<2>& fi
         tv.where[v] = cell_start;
       } else {
         ++moved;
+        next[v] = 1;
+        for (Id w : ring) next[w] = 1;
       }
     }
     moves += moved;
     if (moved == 0) break;
+    std::swap(active, next);
   }
   return moves;
 }

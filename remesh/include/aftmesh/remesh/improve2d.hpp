@@ -34,8 +34,10 @@ ImproveStats improve_mesh_2d(Mesh2& mesh, const SizeField<2>& field,
 // For remeshing to a metric (#7), after improve_mesh_2d: rounds of splitting interior sides
 // longer than sqrt2 and collapsing sides shorter than 1/sqrt2 (lengths integrated along the
 // side, as the conformity is judged), max-min angle swaps in the metric and metric spring
-// smoothing (each side a spring of unit metric length), until nothing changes or `rounds`.
-// The boundary never changes.
-ImproveStats conform_to_metric_2d(Mesh2& mesh, const SizeField<2>& field, int rounds = 6);
+// smoothing (each side a spring of unit metric length), until nothing changes or `rounds`;
+// then the worst angles and the cells' shapes in the metric by vertex moves. Collapses place
+// the vertex left where its sides are shortest, splits happen where the halves come nearer
+// unit length. The boundary never changes.
+ImproveStats conform_to_metric_2d(Mesh2& mesh, const SizeField<2>& field, int rounds = 10);
 
 }  // namespace aftmesh
