@@ -799,7 +799,7 @@ ImproveStats conform_to_metric_2d(Mesh2& m, const SizeField<2>& field, int round
         collapse_pass(m, field, tv, std::sqrt(0.5), std::sqrt(2.0), fixed);
     if (collapses > 0) n = cell_neighbours(m);
     const std::size_t swaps = swap_with(m, tv, n, 8 * std::size_t(m.num_cells()));
-    const std::size_t moves = metric_smooth(m, tv, field, fixed, 5);
+    const std::size_t moves = metric_smooth(m, tv, field, fixed, 3);
     stats.splits += splits;
     stats.collapses += collapses;
     stats.swaps += swaps;
