@@ -29,7 +29,6 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <set>
 #include <string>
 #include <variant>
 #include <vector>
@@ -138,11 +137,8 @@ void remove_mesh_file(const std::string& path) {
 // Writes what the format holds; what it drops is said once a run, not every iteration (the
 // notes are left out).
 void write_for_solver(const std::string& path, Mesh2 mesh) {
-  static std::set<std::string> said;
   AnyMesh any = std::move(mesh);
-  for (const std::string& line : keep_what_format_holds(any, path))
-    if (line.rfind("note: ", 0) != 0 && said.insert(line).second)
-      std::fprintf(stderr, "aftmesh: warning: %s: %s\n", path.c_str(), line.c_str());
+  report_what_format_drops(any, path, true);
   Progress progress("writing " + path);
   remove_mesh_file(path);
   write_mesh(path, std::get<Mesh2>(any));
@@ -243,7 +239,7 @@ json remesh_to_next(const Mesh2& solution, const std::string& source, const Adap
                     const IterationFiles& next) {
   const SolutionMetricOptions metric = metric_options(o, i, solution);
   RemeshOptions options;
-  options.transfer = o.transfer == "bounded" ? TransferMode::bounded : TransferMode::linear;
+  options.transfer = transfer_mode(o.transfer);
   SolutionMetricReport metric_report;
   const auto start = std::chrono::steady_clock::now();
   RemeshResult<2> result = [&] {
@@ -336,7 +332,7 @@ void check_options(const AdaptOptions& o) {
 int run_adapt(const AdaptOptions& o) {
   check_options(o);
   const Layout layout(o.output, solver_extension(o.format));
-  const TransferMode mode = o.transfer == "bounded" ? TransferMode::bounded : TransferMode::linear;
+  const TransferMode mode = transfer_mode(o.transfer);
   const int K = o.iterations;
   int start = 0;
   if (o.resume)
@@ -468,10 +464,7 @@ void add_adapt_command(CLI::App& app, Run& run) {
   cmd->add_option("--format", o->format,
                   "The file format the solver reads and writes: xdmf (default), h5, msh, mesh "
                   "or cgns");
-  cmd->add_option("--transfer", o->transfer,
-                  "Field transfer onto the new mesh: linear (default) or bounded (no new "
-                  "extrema)")
-      ->check(CLI::IsMember({"linear", "bounded"}));
+  add_transfer_option(cmd, o->transfer);
   cmd->add_flag("--resume", o->resume,
                 "Continue from the last complete iteration in DIR (one with its report.json)");
   cmd->add_option("-o,--output", o->output,

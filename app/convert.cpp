@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <set>
 
 #include "commands.hpp"
 #include "progress.hpp"
@@ -71,6 +72,16 @@ std::vector<std::string> keep_what_format_holds(AnyMesh& mesh, const std::string
   return std::visit([&](auto& m) { return keep(m, a); }, mesh);
 }
 
+void report_what_format_drops(AnyMesh& mesh, const std::string& path, bool once_per_run) {
+  static std::set<std::string> said;
+  for (const std::string& line : keep_what_format_holds(mesh, path)) {
+    const bool note = line.rfind("note: ", 0) == 0;
+    if (once_per_run && (note || !said.insert(line).second)) continue;
+    std::fprintf(stderr, "aftmesh: %s: %s: %s\n", note ? "note" : "warning", path.c_str(),
+                 line.c_str() + (note ? 6 : 0));
+  }
+}
+
 void add_convert_command(CLI::App& app, Run& run) {
   struct Options {
     std::string input, output;
@@ -91,12 +102,7 @@ void add_convert_command(CLI::App& app, Run& run) {
         Progress progress("reading " + o->input);
         mesh = read_mesh(o->input);
       }
-      for (const std::string& line : keep_what_format_holds(mesh, o->output)) {
-        if (line.rfind("note: ", 0) == 0)
-          std::fprintf(stderr, "aftmesh: note: %s: %s\n", o->output.c_str(), line.c_str() + 6);
-        else
-          std::fprintf(stderr, "aftmesh: warning: %s: %s\n", o->output.c_str(), line.c_str());
-      }
+      report_what_format_drops(mesh, o->output);
       {
         Progress progress("writing " + o->output);
         std::visit([&](const auto& m) { write_mesh(o->output, m); }, mesh);

@@ -14,6 +14,12 @@ namespace aftmesh::cli {
 // (prefixed "note: "). Throws InputError if the format cannot be written.
 std::vector<std::string> keep_what_format_holds(AnyMesh& mesh, const std::string& path);
 
+// keep_what_format_holds, with each line on stderr as "aftmesh: warning: PATH: ..." or
+// "aftmesh: note: PATH: ...". In a loop (`once_per_run`), notes are left out and a warning
+// already printed in this run, for any path, is not printed again (each iteration writes to
+// its own folder).
+void report_what_format_drops(AnyMesh& mesh, const std::string& path, bool once_per_run = false);
+
 // "scalar", "vector", "symmetric tensor" or "other", as messages name the kinds.
 const char* field_kind_name(FieldKind kind);
 

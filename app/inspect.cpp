@@ -402,9 +402,7 @@ void write_fields(SimplexMesh<Dim> mesh, const VertexMetrics<Dim>& m, const std:
     mesh.vert_fields.push_back(std::move(f));
   }
   AnyMesh any = std::move(mesh);
-  for (const std::string& line : keep_what_format_holds(any, path))
-    std::fprintf(stderr, "aftmesh: %s%s: %s\n",
-                 line.rfind("note: ", 0) == 0 ? "" : "warning: ", path.c_str(), line.c_str());
+  report_what_format_drops(any, path);
   write_mesh(path, std::get<SimplexMesh<Dim>>(any));
 }
 

@@ -40,11 +40,7 @@ int run_metric(const MetricCommandOptions& o, SimplexMesh<Dim> mesh) {
   set_metric_fields(mesh, metric);
   const unsigned vertices = unsigned(mesh.num_verts());
   AnyMesh out = std::move(mesh);
-  for (const std::string& line : keep_what_format_holds(out, o.output)) {
-    const bool note = line.rfind("note: ", 0) == 0;
-    std::fprintf(stderr, "aftmesh: %s: %s: %s\n", note ? "note" : "warning", o.output.c_str(),
-                 line.c_str() + (note ? 6 : 0));
-  }
+  report_what_format_drops(out, o.output);
   {
     Progress progress("writing " + o.output);
     std::visit([&](const auto& m) { write_mesh(o.output, m); }, out);

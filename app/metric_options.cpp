@@ -138,4 +138,16 @@ template SolutionMetricOptions solution_metric_options<2>(const MetricCliOptions
 template SolutionMetricOptions solution_metric_options<3>(const MetricCliOptions&,
                                                           const SimplexMesh<3>&);
 
+CLI::Option* add_transfer_option(CLI::App* cmd, std::string& transfer) {
+  return cmd
+      ->add_option("--transfer", transfer,
+                   "Field transfer onto the new mesh: linear (default; P1, exact for linear "
+                   "fields) or bounded (no new extrema, also outside the old mesh)")
+      ->check(CLI::IsMember({"linear", "bounded"}));
+}
+
+TransferMode transfer_mode(const std::string& transfer) {
+  return transfer == "bounded" ? TransferMode::bounded : TransferMode::linear;
+}
+
 }  // namespace aftmesh::cli

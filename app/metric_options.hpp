@@ -1,8 +1,10 @@
 #pragma once
 // The metric options shared by `aftmesh metric`, `aftmesh remesh` and `aftmesh adapt` (#6, #7):
-// registered once, turned into SolutionMetricOptions once, reported once.
+// registered once, turned into SolutionMetricOptions once, reported once; and the transfer
+// option of `remesh` and `adapt`.
 #include <aftmesh/core/mesh.hpp>
 #include <aftmesh/metric/solution_metric.hpp>
+#include <aftmesh/remesh/transfer.hpp>
 
 #include <CLI/CLI.hpp>
 #include <string>
@@ -34,6 +36,10 @@ SolutionMetricOptions solution_metric_options(const MetricCliOptions& o,
 // gradation, complexity, times), notices on stderr naming `solution`.
 void print_metric_report(const MetricCliOptions& o, const SolutionMetricOptions& s,
                          const SolutionMetricReport& r, const std::string& solution, int dim);
+
+// --transfer linear|bounded (`remesh` and `adapt`), and the mode it names.
+CLI::Option* add_transfer_option(CLI::App* cmd, std::string& transfer);
+TransferMode transfer_mode(const std::string& transfer);
 
 // The diameter of the mesh's bounding box.
 template <int Dim>

@@ -89,7 +89,7 @@ int run_remesh(const RemeshCommandOptions& o, Mesh2 mesh) {
   RemeshOptions r;
   r.corner_angle = o.corner_angle;
   r.spline_boundary = o.spline;
-  r.transfer = o.transfer == "bounded" ? TransferMode::bounded : TransferMode::linear;
+  r.transfer = transfer_mode(o.transfer);
   r.limits.max_triangles = o.max_elements;
   std::printf("%s: %u vertices, %u triangles\n", o.solution.c_str(), unsigned(mesh.num_verts()),
               unsigned(mesh.num_cells()));
@@ -144,11 +144,7 @@ int run_remesh(const RemeshCommandOptions& o, Mesh2 mesh) {
   }
   const std::size_t vertices = result.mesh.num_verts(), cells = result.mesh.num_cells();
   AnyMesh out = std::move(result.mesh);
-  for (const std::string& line : keep_what_format_holds(out, o.output)) {
-    const bool note = line.rfind("note: ", 0) == 0;
-    std::fprintf(stderr, "aftmesh: %s: %s: %s\n", note ? "note" : "warning", o.output.c_str(),
-                 line.c_str() + (note ? 6 : 0));
-  }
+  report_what_format_drops(out, o.output);
   {
     Progress progress("writing " + o.output);
     std::visit([&](const auto& m) { write_mesh(o.output, m); }, out);
@@ -190,10 +186,7 @@ void add_remesh_command(CLI::App& app, Run& run) {
                   "With --metric-analytic: remesh K times, each pass on the previous mesh")
       ->check(CLI::Range(1, 100))
       ->needs(analytic);
-  cmd->add_option("--transfer", o->transfer,
-                  "Field transfer: linear (P1, exact for linear fields) or bounded (no new "
-                  "extrema, also outside the old mesh)")
-      ->check(CLI::IsMember({"linear", "bounded"}));
+  add_transfer_option(cmd, o->transfer);
   cmd->add_flag("--spline-boundary", o->spline,
                 "Follow the old boundary by a spline through its nodes (curved boundaries)");
   cmd->add_option("--corner-angle", o->corner_angle,
