@@ -23,6 +23,7 @@ struct EdgeIntegrator {
   const SizeField<Dim>& field;
   Id* hint;
   double speed(double s) const { return (field.transformation(a + s * v, hint) * v).norm(); }
+  double tolerance;
   double refine(double s0, double s1, double f0, double fm, double f1, double whole,
                 int depth) const {
     const double sm = 0.5 * (s0 + s1);
@@ -30,7 +31,7 @@ struct EdgeIntegrator {
     const double left = (sm - s0) / 6 * (f0 + 4 * fl + fm);
     const double right = (s1 - sm) / 6 * (fm + 4 * fr + f1);
     const double both = left + right;
-    if (depth <= 0 || std::abs(both - whole) <= 1e-3 * std::abs(both)) return both;
+    if (depth <= 0 || std::abs(both - whole) <= tolerance * std::abs(both)) return both;
     return refine(s0, sm, f0, fl, fm, left, depth - 1) +
            refine(sm, s1, fm, fr, f1, right, depth - 1);
   }
@@ -70,9 +71,9 @@ Matrix<Dim> reference_edges() {
 
 template <int Dim>
 double edge_metric_length(const Vector<Dim>& a, const Vector<Dim>& b, const SizeField<Dim>& field,
-                          Id* hint) {
-  const EdgeIntegrator<Dim> e{a, b - a, field, hint};
-  // Two panels to start, then adaptive refinement (relative 1e-3), at most 2^8 panels each.
+                          Id* hint, double tolerance) {
+  const EdgeIntegrator<Dim> e{a, b - a, field, hint, tolerance};
+  // Two panels to start, then adaptive refinement, at most 2^8 panels each.
   double total = 0;
   for (int i = 0; i < 2; ++i) {
     const double s0 = i / 2.0, s1 = (i + 1) / 2.0, sm = 0.5 * (s0 + s1);
@@ -184,8 +185,10 @@ std::shared_ptr<const SizeField<2>> analytic_metric_2d(const std::string& name, 
                    "unknown analytic metric '" + name + "' (there are: " + names + ")");
 }
 
-template double edge_metric_length<2>(const Vector<2>&, const Vector<2>&, const SizeField<2>&, Id*);
-template double edge_metric_length<3>(const Vector<3>&, const Vector<3>&, const SizeField<3>&, Id*);
+template double edge_metric_length<2>(const Vector<2>&, const Vector<2>&, const SizeField<2>&, Id*,
+                                      double);
+template double edge_metric_length<3>(const Vector<3>&, const Vector<3>&, const SizeField<3>&, Id*,
+                                      double);
 template MetricConformity metric_conformity<2>(const SimplexMesh<2>&, const SizeField<2>&);
 template MetricConformity metric_conformity<3>(const SimplexMesh<3>&, const SizeField<3>&);
 template std::vector<Matrix<2>> implied_metric<2>(const SimplexMesh<2>&);

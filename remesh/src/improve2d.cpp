@@ -75,7 +75,7 @@ struct VertexTransforms {
       const double l = simpson_length(m, *integrated, a, b);
       if (l > 0.8 && l < 1.25) return l;
       Id h = where[a];
-      return edge_metric_length<2>(m.point(a), m.point(b), *integrated, &h);
+      return edge_metric_length<2>(m.point(a), m.point(b), *integrated, &h, 1e-2);
     }
     return (side(a, b) * (m.point(b) - m.point(a))).norm();
   }
@@ -302,8 +302,8 @@ std::size_t split_pass(Mesh2& m, const SizeField<2>& field, VertexTransforms& tv
         const Id a = m.cell2vert[3 * c + (i + 1) % 3], b = m.cell2vert[3 * c + (i + 2) % 3];
         const Vec mid = 0.5 * (m.point(a) + m.point(b));
         Id h = tv.where[a];
-        const double la = edge_metric_length<2>(m.point(a), mid, field, &h);
-        const double lb = edge_metric_length<2>(mid, m.point(b), field, &h);
+        const double la = edge_metric_length<2>(m.point(a), mid, field, &h, 1e-2);
+        const double lb = edge_metric_length<2>(mid, m.point(b), field, &h, 1e-2);
         auto off = [](double x) { return std::max(x, 1 / x); };
         if (!(std::max(off(la), off(lb)) < off(l))) continue;
       }

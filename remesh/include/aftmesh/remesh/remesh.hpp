@@ -52,11 +52,13 @@ struct MetricConformity {
   double in_range_fraction() const { return edges ? double(edges_in_range) / double(edges) : 0; }
 };
 
-// The metric length of segment a-b, integrated along it (Gauss-Legendre on pieces short enough
-// for the field's variation), and the conformity of a whole mesh.
+// The metric length of segment a-b, integrated along it (adaptive Simpson: a panel is halved
+// until its two halves agree with it to `tolerance`, relative; at most 2^9 panels), and the
+// conformity of a whole mesh. The improvement decides with 1e-2, the conformity measures with
+// 1e-3.
 template <int Dim>
 double edge_metric_length(const Vector<Dim>& a, const Vector<Dim>& b, const SizeField<Dim>& field,
-                          Id* hint = nullptr);
+                          Id* hint = nullptr, double tolerance = 1e-3);
 template <int Dim>
 MetricConformity metric_conformity(const SimplexMesh<Dim>& mesh, const SizeField<Dim>& field);
 
@@ -128,9 +130,9 @@ extern template RemeshResult<2> adapt_to_solution<2>(const SimplexMesh<2>&,
 extern template std::vector<Matrix<2>> implied_metric<2>(const SimplexMesh<2>&);
 extern template std::vector<Matrix<3>> implied_metric<3>(const SimplexMesh<3>&);
 extern template double edge_metric_length<2>(const Vector<2>&, const Vector<2>&,
-                                             const SizeField<2>&, Id*);
+                                             const SizeField<2>&, Id*, double);
 extern template double edge_metric_length<3>(const Vector<3>&, const Vector<3>&,
-                                             const SizeField<3>&, Id*);
+                                             const SizeField<3>&, Id*, double);
 extern template MetricConformity metric_conformity<2>(const SimplexMesh<2>&, const SizeField<2>&);
 extern template MetricConformity metric_conformity<3>(const SimplexMesh<3>&, const SizeField<3>&);
 
