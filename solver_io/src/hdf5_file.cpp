@@ -376,9 +376,18 @@ Array<T> File::read(const std::string& name, int rank, bool allow_lower_rank) co
   // Integers go through int64 so that narrowing to int32 is checked, not clipped.
   using Read = std::conditional_t<want_float, double, std::int64_t>;
   std::vector<Read> buf(count);
-  const bool direct = count > 0 && H5Tequal(type.get(), native_type<Read>()) > 0 &&
-                      read_filtered_chunks(d.get(), reinterpret_cast<unsigned char*>(buf.data()),
-                                           sizeof(Read), a.dims, shown_, name);
+  bool direct = count > 0 && H5Tequal(type.get(), native_type<Read>()) > 0 &&
+                read_filtered_chunks(d.get(), reinterpret_cast<unsigned char*>(buf.data()),
+                                     sizeof(Read), a.dims, shown_, name);
+  if constexpr (!want_float) {
+    // int32 on disk (vertex indices, markers): inflated on the cores too, then widened.
+    if (count > 0 && !direct && H5Tequal(type.get(), native_type<std::int32_t>()) > 0) {
+      std::vector<std::int32_t> narrow(count);
+      direct = read_filtered_chunks(d.get(), reinterpret_cast<unsigned char*>(narrow.data()),
+                                    sizeof(std::int32_t), a.dims, shown_, name);
+      if (direct) std::copy(narrow.begin(), narrow.end(), buf.begin());
+    }
+  }
   if (count > 0 && !direct &&
       H5Dread(d.get(), native_type<Read>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0) {
     H5Eclear2(H5E_DEFAULT);

@@ -201,6 +201,12 @@ std::string xml_escaped(const std::string& s) {
   return out;
 }
 
+// Vertex indices are stored as int32 when every index fits (below 2^31 vertices), else as
+// int64: half the bytes to write and to deflate (#5 point 5). Readers take any integer type.
+bool narrow_indices(std::size_t num_verts) {
+  return num_verts <= std::size_t(std::numeric_limits<std::int32_t>::max());
+}
+
 // One XDMF DataItem naming a dataset of the .h5 beside it.
 std::string data_item(const std::string& h5name, const std::string& dataset, std::size_t rows,
                       int cols, const char* number_type, int precision) {
@@ -255,7 +261,8 @@ std::string mesh_xdmf(const std::string& h5name, const SimplexMesh<Dim>& mesh) {
   x += std::string("      <Topology TopologyType=\"") + (Dim == 2 ? "Triangle" : "Tetrahedron") +
        "\" NumberOfElements=\"" + std::to_string(m) + "\" NodesPerElement=\"" +
        std::to_string(Dim + 1) + "\">\n        " +
-       data_item(h5name, "/Mesh/cells", m, Dim + 1, "Int", 8) + "\n      </Topology>\n";
+       data_item(h5name, "/Mesh/cells", m, Dim + 1, "Int", narrow_indices(n) ? 4 : 8) +
+       "\n      </Topology>\n";
   x += geometry<Dim>(h5name, n);
   if (!mesh.cell_marker.empty())
     x += attribute("cell_markers", "Scalar", "Cell",
@@ -281,7 +288,8 @@ std::string facets_xdmf(const std::string& h5name, const SimplexMesh<Dim>& mesh)
   x += "    <Grid Name=\"facets\" GridType=\"Uniform\">\n";
   x += std::string("      <Topology TopologyType=\"") + (Dim == 2 ? "Polyline" : "Triangle") +
        "\" NumberOfElements=\"" + std::to_string(f) + "\" NodesPerElement=\"" +
-       std::to_string(Dim) + "\">\n        " + data_item(h5name, "/Mesh/facets", f, Dim, "Int", 8) +
+       std::to_string(Dim) + "\">\n        " +
+       data_item(h5name, "/Mesh/facets", f, Dim, "Int", narrow_indices(mesh.num_verts()) ? 4 : 8) +
        "\n      </Topology>\n";
   x += geometry<Dim>(h5name, mesh.num_verts());
   x += attribute("facet_markers", "Scalar", "Cell",
@@ -298,8 +306,18 @@ void write_text(const std::string& temp, const std::string& shown, const std::st
   if (std::fclose(f) != 0 || !ok) throw WorkError(shown + ": write failed");
 }
 
-std::vector<std::int64_t> widened(const std::vector<Id>& ids) {
-  return std::vector<std::int64_t>(ids.begin(), ids.end());
+template <class T>
+std::vector<T> indices_as(const std::vector<Id>& ids) {
+  return std::vector<T>(ids.begin(), ids.end());
+}
+
+void write_indices(h5::File& out, const std::string& name, const std::vector<Id>& ids,
+                   std::size_t num_verts, int cols) {
+  const std::vector<hsize_t> dims = {ids.size() / std::size_t(cols), hsize_t(cols)};
+  if (narrow_indices(num_verts))
+    out.write(name, indices_as<std::int32_t>(ids).data(), dims);
+  else
+    out.write(name, indices_as<std::int64_t>(ids).data(), dims);
 }
 
 template <int Dim>
@@ -387,12 +405,12 @@ void write_hdf5_mesh(const std::string& path, const SimplexMesh<Dim>& mesh,
     out.set_write_options(reals);
     out.write("/Mesh/coordinates", mesh.coords.data(), {n, Dim});
     out.set_write_options(integers);
-    out.write("/Mesh/cells", widened(mesh.cell2vert).data(), {m, Dim + 1});
+    write_indices(out, "/Mesh/cells", mesh.cell2vert, n, Dim + 1);
     if (!mesh.cell_marker.empty()) {
       const std::vector<std::int32_t> cm(mesh.cell_marker.begin(), mesh.cell_marker.end());
       out.write("/Mesh/cell_markers", cm.data(), {m});
     }
-    out.write("/Mesh/facets", widened(mesh.facet2vert).data(), {f, Dim});
+    write_indices(out, "/Mesh/facets", mesh.facet2vert, n, Dim);
     const std::vector<std::int32_t> fm(mesh.facet_marker.begin(), mesh.facet_marker.end());
     out.write("/Mesh/facet_markers", fm.data(), {f});
     if (!mesh.vert_global_id.empty()) {

@@ -165,9 +165,9 @@ TEST_F(Hdf5MeshTest, LayoutTypesAndShapes) {
   };
   const hsize_t n = m.num_verts(), c = m.num_cells(), nf = m.num_facets();
   const Expect expected[] = {{"/Mesh/coordinates", H5T_FLOAT, 8, {n, 2}},
-                             {"/Mesh/cells", H5T_INTEGER, 8, {c, 3}},
+                             {"/Mesh/cells", H5T_INTEGER, 4, {c, 3}},
                              {"/Mesh/cell_markers", H5T_INTEGER, 4, {c}},
-                             {"/Mesh/facets", H5T_INTEGER, 8, {nf, 2}},
+                             {"/Mesh/facets", H5T_INTEGER, 4, {nf, 2}},
                              {"/Mesh/facet_markers", H5T_INTEGER, 4, {nf}},
                              {"/Mesh/global_ids", H5T_INTEGER, 8, {n}},
                              {"/Fields/Vertex/u", H5T_FLOAT, 8, {n, 1}},
