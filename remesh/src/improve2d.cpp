@@ -7,6 +7,7 @@
 #include <aftmesh/remesh/remesh.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -188,7 +189,32 @@ struct VertexCells {
     for (Id c = 0; c < m.num_cells(); ++c)
       for (int k = 0; k < 3; ++k) cells[fill[m.cell2vert[3 * c + k]]++] = c;
   }
+  // The neighbours of v (the vertices of its cells but v), sorted, into `out`.
+  void ring(const Mesh2& m, Id v, std::vector<Id>& out) const {
+    out.clear();
+    for (Id j = offsets[v]; j < offsets[v + 1]; ++j)
+      for (int k = 0; k < 3; ++k)
+        if (const Id w = m.cell2vert[3 * cells[j] + k]; w != v) out.push_back(w);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
+  // Are all cells around v positively oriented (exact test)?
+  bool star_positive(const Mesh2& m, Id v) const {
+    for (Id j = offsets[v]; j < offsets[v + 1]; ++j) {
+      const Id* w = &m.cell2vert[3 * cells[j]];
+      if (!positive(m, w[0], w[1], w[2])) return false;
+    }
+    return true;
+  }
 };
+
+// The eight compass directions of the vertex searches (optimize_worst, optimize_shapes).
+const std::array<Vec, 8> compass = [] {
+  std::array<Vec, 8> d;
+  for (int k = 0; k < 8; ++k)
+    d[k] = Vec(std::cos(k * std::numbers::pi / 4), std::sin(k * std::numbers::pi / 4));
+  return d;
+}();
 
 std::size_t smooth_with(Mesh2& m, const std::vector<bool>& fixed, int iterations) {
   const VertexCells vc(m);
@@ -213,12 +239,7 @@ std::size_t smooth_with(Mesh2& m, const std::vector<bool>& fixed, int iterations
       }
       const Vec old = m.point(v);
       m.point(v) = sum / count;
-      bool ok = true;
-      for (Id j = vc.offsets[v]; j < vc.offsets[v + 1] && ok; ++j) {
-        const Id c = vc.cells[j];
-        ok = positive(m, m.cell2vert[3 * c], m.cell2vert[3 * c + 1], m.cell2vert[3 * c + 2]);
-      }
-      if (!ok) {
+      if (!vc.star_positive(m, v)) {
         m.point(v) = old;
       } else {
         ++moves;
@@ -559,9 +580,6 @@ std::size_t optimize_worst(Mesh2& m, const VertexTransforms& tv, const std::vect
     }
     return worst;
   };
-  Vec directions[8];
-  for (int d = 0; d < 8; ++d)
-    directions[d] = Vec(std::cos(d * std::numbers::pi / 4), std::sin(d * std::numbers::pi / 4));
   std::size_t moved = 0;
   for (int sweep = 0; sweep < sweeps; ++sweep) {
     if (mark() == 0) break;
@@ -577,7 +595,7 @@ std::size_t optimize_worst(Mesh2& m, const VertexTransforms& tv, const std::vect
       Vec at = start;
       for (int it = 0; it < 40 && step > 1e-4 * length; ++it) {
         bool better = false;
-        for (const Vec& d : directions) {
+        for (const Vec& d : compass) {
           m.point(v) = at + step * d;
           const double q = star_min(v);
           if (q - best > 1e-9 * std::abs(best)) {
@@ -589,11 +607,7 @@ std::size_t optimize_worst(Mesh2& m, const VertexTransforms& tv, const std::vect
         if (!better) step *= 0.5;
       }
       m.point(v) = at;
-      bool ok = true;
-      for (Id j = vc.offsets[v]; j < vc.offsets[v + 1] && ok; ++j) {
-        const Id* w = &m.cell2vert[3 * vc.cells[j]];
-        ok = positive(m, w[0], w[1], w[2]);
-      }
+      const bool ok = vc.star_positive(m, v);
       if (!ok) m.point(v) = start;
       if (ok && at != start) ++moved;
     }
@@ -632,9 +646,6 @@ std::size_t optimize_shapes(Mesh2& m, VertexTransforms& tv, const SizeField<2>& 
     }
     return out;
   };
-  Vec directions[8];
-  for (int d = 0; d < 8; ++d)
-    directions[d] = Vec(std::cos(d * std::numbers::pi / 4), std::sin(d * std::numbers::pi / 4));
   std::size_t moved = 0;
   for (int sweep = 0; sweep < sweeps; ++sweep) {
     std::size_t moved_now = 0;
@@ -643,12 +654,7 @@ std::size_t optimize_shapes(Mesh2& m, VertexTransforms& tv, const SizeField<2>& 
       double sum0, worst0;
       star(v, sum0, worst0);
       if (worst0 >= below || worst0 <= 0) continue;
-      ring.clear();
-      for (Id j = vc.offsets[v]; j < vc.offsets[v + 1]; ++j)
-        for (int k = 0; k < 3; ++k)
-          if (const Id w = m.cell2vert[3 * vc.cells[j] + k]; w != v) ring.push_back(w);
-      std::sort(ring.begin(), ring.end());
-      ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+      vc.ring(m, v, ring);
       const int out0 = out_of_band(v);
       const Vec start = m.point(v);
       const Matrix<2> t_start = tv.t[v];
@@ -658,7 +664,7 @@ std::size_t optimize_shapes(Mesh2& m, VertexTransforms& tv, const SizeField<2>& 
       Vec at = start;
       for (int it = 0; it < 30 && step > 1e-3; ++it) {
         bool better = false;
-        for (const Vec& d : directions) {
+        for (const Vec& d : compass) {
           m.point(v) = at + step * (inverse * d);
           double sum, worst;
           star(v, sum, worst);
@@ -677,11 +683,7 @@ std::size_t optimize_shapes(Mesh2& m, VertexTransforms& tv, const SizeField<2>& 
       m.point(v) = at;
       tv.hint = where_start;
       tv.set(m, field, v);
-      bool ok = true;
-      for (Id j = vc.offsets[v]; j < vc.offsets[v + 1] && ok; ++j) {
-        const Id* w = &m.cell2vert[3 * vc.cells[j]];
-        ok = positive(m, w[0], w[1], w[2]);
-      }
+      bool ok = vc.star_positive(m, v);
       if (ok) {
         double sum, worst;
         star(v, sum, worst);  // with T where v is now
@@ -741,12 +743,7 @@ std::size_t metric_smooth(Mesh2& m, VertexTransforms& tv, const SizeField<2>& fi
     std::fill(next.begin(), next.end(), 0);
     for (Id v = 0; v < m.num_verts(); ++v) {
       if (!active[v] || fixed[v] || vc.offsets[v] == vc.offsets[v + 1]) continue;
-      ring.clear();
-      for (Id j = vc.offsets[v]; j < vc.offsets[v + 1]; ++j)
-        for (int k = 0; k < 3; ++k)
-          if (const Id w = m.cell2vert[3 * vc.cells[j] + k]; w != v) ring.push_back(w);
-      std::sort(ring.begin(), ring.end());
-      ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+      vc.ring(m, v, ring);
       double e0, q0;
       star(v, e0, q0);
       const Vec start = m.point(v);
