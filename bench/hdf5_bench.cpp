@@ -5,7 +5,9 @@
 // settings (h5::WriteOptions: contiguous, chunked, shuffle + deflate levels) on the same
 // datasets, which chose the default.
 //
-// Each figure is the median wall time of --repeat runs (3 by default); MB/s is the file size
+// Each figure is the median wall time of --repeat runs (5 by default) after one untimed warm-up
+// run (the first run's page faults on fresh heap and page-cache pages took up to twice the
+// write time on the VM of bench/README.md, and made medians of 3 swing 2x); MB/s is the file size
 // over that time (10^6 bytes). Files go to --dir (default: the system temporary folder) and
 // are removed at the end. Neither writes nor reads call fsync, and reads follow the writes, so
 // reads come from the page cache: these are the formats' own costs, the upper bound a disk
@@ -46,7 +48,16 @@ using namespace aftmesh;
 using bench::wall_seconds;
 namespace fs = std::filesystem;
 
+// The time of the last median_seconds call's warm-up run (what a process's first write pays).
+double warm_up_seconds = -1;
+
 double median_seconds(int repeat, const std::function<void()>& f) {
+  warm_up_seconds = -1;
+  if (repeat > 1) {
+    const double start = wall_seconds();
+    f();  // warm-up, not in the median
+    warm_up_seconds = wall_seconds() - start;
+  }
   std::vector<double> t;
   for (int i = 0; i < repeat; ++i) {
     const double start = wall_seconds();
@@ -104,19 +115,26 @@ std::uintmax_t size_of(const std::vector<std::string>& files) {
 struct Row {
   std::string format;
   std::uintmax_t bytes;
-  double write_s, read_s;  // read_s < 0: not read
+  double write_s, read_s;     // read_s < 0: not read
+  double first_write_s = -1;  // the warm-up write (< 0: not shown)
 };
 
 void print_rows(const std::vector<Row>& rows) {
-  std::printf("| format | size (MB) | write (s) | write (MB/s) | read (s) | read (MB/s) |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|\n");
+  std::printf(
+      "| format | size (MB) | write (s) | write (MB/s) | read (s) | read (MB/s) | first write "
+      "(s) |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
   for (const Row& r : rows) {
     std::printf("| %s | %.1f | %.2f | %.0f |", r.format.c_str(), megabytes(r.bytes), r.write_s,
                 megabytes(r.bytes) / r.write_s);
     if (r.read_s >= 0)
-      std::printf(" %.2f | %.0f |\n", r.read_s, megabytes(r.bytes) / r.read_s);
+      std::printf(" %.2f | %.0f |", r.read_s, megabytes(r.bytes) / r.read_s);
     else
-      std::printf(" - | - |\n");
+      std::printf(" - | - |");
+    if (r.first_write_s >= 0)
+      std::printf(" %.2f |\n", r.first_write_s);
+    else
+      std::printf(" - |\n");
   }
 }
 
@@ -131,6 +149,7 @@ Row raw_io(const std::string& path, std::uintmax_t bytes, int repeat, bool sync)
     if (sync) ::fsync(fileno(f));
     std::fclose(f);
   });
+  const double first = warm_up_seconds;
   const double read_s = median_seconds(repeat, [&] {
     std::FILE* f = std::fopen(path.c_str(), "rb");
     while (std::fread(block.data(), 1, block.size(), f) == block.size()) {
@@ -139,7 +158,7 @@ Row raw_io(const std::string& path, std::uintmax_t bytes, int repeat, bool sync)
   });
   fs::remove(path);
   return {sync ? "raw write + fsync, read (disk speed)" : "raw write, read (dd-like)", bytes,
-          write_s, sync ? -1 : read_s};
+          write_s, sync ? -1 : read_s, first};
 }
 
 // The mesh's datasets written through h5::File with the given storage, then read back.
@@ -182,7 +201,7 @@ Row hdf5_variant(const std::string& name, const std::string& path, const Mesh2& 
 
 int main(int argc, char** argv) {
   CLI::App app("Native HDF5 mesh I/O against the other formats and the disk");
-  int n = 999, repeat = 3;
+  int n = 999, repeat = 5;
   std::string dir = fs::temp_directory_path().string();
   bool skip_text = false;
   std::string mesh_kind = "aft";
@@ -219,10 +238,11 @@ int main(int argc, char** argv) {
       const std::vector<std::string> files = {h5, hdf5_mesh_xdmf_path(h5),
                                               hdf5_mesh_facets_xdmf_path(h5)};
       const double w = median_seconds(repeat, [&] { write_hdf5_mesh(h5, m, mode); });
+      const double first = warm_up_seconds;
       const double r = median_seconds(repeat, [&] { read_hdf5_mesh(h5); });
       const std::uintmax_t bytes = size_of(files);
       if (mode == Hdf5Compression::integers) default_bytes = bytes;
-      rows.push_back({name, bytes, w, r});
+      rows.push_back({name, bytes, w, r, first});
       for (const std::string& f : files) fs::remove(f);
     }
     rows.push_back(raw_io(base + ".raw", default_bytes, repeat, false));

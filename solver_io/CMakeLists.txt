@@ -2,15 +2,16 @@
 # format with its XDMF, dolfinx's XDMF, CGNS. The only module that includes hdf5.h or cgnslib.h.
 find_package(pugixml QUIET)
 aftmesh_require(pugixml_FOUND libpugixml-dev "pugixml")
-# zlib and threads: HDF5 chunks are deflated here, on several threads (hdf5_file.cpp).
-find_package(ZLIB QUIET)
-aftmesh_require(ZLIB_FOUND zlib1g-dev "zlib")
+# libdeflate and threads: HDF5 chunks are deflated here, on several threads (hdf5_file.cpp).
+# libdeflate 1.14 on Debian ships a .pc file and no CMake config.
+pkg_check_modules(LIBDEFLATE QUIET IMPORTED_TARGET libdeflate)
+aftmesh_require(LIBDEFLATE_FOUND libdeflate-dev "libdeflate")
 find_package(Threads REQUIRED)
 aftmesh_add_module(solver_io
   SOURCES src/atomic_file.cpp src/cgns.cpp src/gmsh.cpp src/hdf5_file.cpp src/hdf5_mesh.cpp
     src/medit.cpp src/medit_sol.cpp src/mesh_file.cpp src/vtu.cpp src/xdmf.cpp
   PUBLIC_DEPS aftmesh::core
-  PRIVATE_DEPS HDF5::HDF5 pugixml::pugixml ZLIB::ZLIB Threads::Threads)
+  PRIVATE_DEPS HDF5::HDF5 pugixml::pugixml PkgConfig::LIBDEFLATE Threads::Threads)
 
 # CGNS 3.4 on Debian ships no CMake config and no .pc file.
 find_path(CGNS_INCLUDE_DIR cgnslib.h)

@@ -2,14 +2,15 @@
 
 #include <aftmesh/core/error.hpp>
 
+#include <libdeflate.h>
 #include <sys/stat.h>
-#include <zlib.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <thread>
 #include <type_traits>
 
@@ -97,6 +98,18 @@ void unshuffle(const unsigned char* in, unsigned char* out, std::size_t n, std::
     for (std::size_t i = 0; i < n; ++i) out[i * size + j] = in[j * n + i];
 }
 
+// HDF5's deflate filter stores each chunk as a zlib stream (RFC 1950), what zlib's compress2
+// makes and uncompress reads. libdeflate writes and reads the same format 2-3x faster than zlib
+// at the same level (bench/README.md), so every reader still sees an ordinary deflate dataset.
+struct CompressorFree {
+  void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
+};
+struct DecompressorFree {
+  void operator()(libdeflate_decompressor* d) const { libdeflate_free_decompressor(d); }
+};
+using Compressor = std::unique_ptr<libdeflate_compressor, CompressorFree>;
+using Decompressor = std::unique_ptr<libdeflate_decompressor, DecompressorFree>;
+
 // A chunked dataset whose filters are shuffle (optional) then deflate, in that order, and
 // nothing else: what File::write makes, and what h5py's compression="gzip", shuffle=True makes.
 // Such chunks can be inflated here, on several threads; any other pipeline goes through HDF5.
@@ -152,7 +165,8 @@ bool write_filtered_chunks(hid_t dataset, const unsigned char* data, std::size_t
   const std::size_t batch = std::size_t(threads) * 4;
   struct Slot {
     std::vector<unsigned char> padded, shuffled, packed;
-    uLongf packed_size = 0;
+    std::size_t packed_size = 0;
+    Compressor compressor;
     bool ok = true;
   };
   std::vector<Slot> slots(std::min(batch, chunks));
@@ -175,10 +189,14 @@ bool write_filtered_chunks(hid_t dataset, const unsigned char* data, std::size_t
         shuffle(in, s.shuffled.data(), chunk_elems, elem_size);
         in = s.shuffled.data();
       }
-      s.packed.resize(compressBound(uLong(chunk_bytes)));
-      s.packed_size = uLongf(s.packed.size());
-      s.ok = compress2(s.packed.data(), &s.packed_size, in, uLong(chunk_bytes), o.deflate_level) ==
-             Z_OK;
+      // libdeflate's levels 1-9 are zlib's (and 10-12 are its own slower ones).
+      if (!s.compressor)
+        s.compressor.reset(libdeflate_alloc_compressor(std::clamp(o.deflate_level, 1, 9)));
+      s.packed.resize(libdeflate_zlib_compress_bound(s.compressor.get(), chunk_bytes));
+      s.packed_size = s.compressor ? libdeflate_zlib_compress(s.compressor.get(), in, chunk_bytes,
+                                                              s.packed.data(), s.packed.size())
+                                   : 0;
+      s.ok = s.packed_size > 0;
     });
     for (std::size_t k = 0; k < count; ++k) {
       if (!slots[k].ok) return false;
@@ -218,6 +236,7 @@ bool read_filtered_chunks(hid_t dataset, unsigned char* out, std::size_t elem_si
   struct Slot {
     std::vector<unsigned char> packed, inflated;
     std::uint32_t mask = 0;
+    Decompressor decompressor;
     bool ok = true;
   };
   std::vector<Slot> slots(std::min(batch, chunks));
@@ -250,10 +269,13 @@ bool read_filtered_chunks(hid_t dataset, unsigned char* out, std::size_t elem_si
       const unsigned char* in = s.packed.data();
       if (!skipped_deflate) {
         s.inflated.resize(chunk_bytes);
-        uLongf size = uLongf(chunk_bytes);
-        s.ok =
-            uncompress(s.inflated.data(), &size, s.packed.data(), uLong(s.packed.size())) == Z_OK &&
-            size == chunk_bytes;
+        if (!s.decompressor) s.decompressor.reset(libdeflate_alloc_decompressor());
+        std::size_t size = 0;
+        s.ok = s.decompressor &&
+               libdeflate_zlib_decompress(s.decompressor.get(), s.packed.data(), s.packed.size(),
+                                          s.inflated.data(), chunk_bytes,
+                                          &size) == LIBDEFLATE_SUCCESS &&
+               size == chunk_bytes;
         in = s.inflated.data();
       } else {
         s.ok = s.packed.size() == chunk_bytes;
