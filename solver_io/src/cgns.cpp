@@ -10,6 +10,7 @@
 #include <cctype>
 #include <climits>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -378,7 +379,11 @@ std::vector<Field> recombined(std::vector<Array> arrays, int dim) {
 
 class Reader {
  public:
-  Reader(std::string path, int fn) : path_(std::move(path)), fn_(fn) {}
+  Reader(std::string path, int fn) : path_(std::move(path)), fn_(fn) {
+    std::error_code ec;
+    file_bytes_ = std::filesystem::file_size(path_, ec);
+    if (ec) file_bytes_ = 0;
+  }
 
   AnyMesh read() {
     int nbases = 0;
@@ -410,6 +415,7 @@ class Reader {
       fail(zone_path_,
            std::string("a ") + cg_ZoneTypeName(type) + " zone: only Unstructured zones are read");
     if (size[0] < 1) fail(zone_path_, "no vertices");
+    plausible(zone_path_, size[0], 3 * sizeof(double), "vertices");
     num_verts_ = size[0];
     if (cell_dim == 2) return read_zone<2>(phys_dim);
     return read_zone<3>(phys_dim);
@@ -547,6 +553,7 @@ class Reader {
       if (start < 1 || end < start)
         fail(place, "element range " + std::to_string(start) + ".." + std::to_string(end));
       const cgsize_t count = end - start + 1;
+      plausible(place, count, sizeof(cgsize_t), "elements");
       // What to do with an element of type t: 1 cell, 2 facet, 0 skip; others are errors.
       auto role = [&](ElementType_t t, const std::string& element) {
         if (t == cell_type) return 1;
@@ -566,7 +573,7 @@ class Reader {
         cg_npe(type, &npe);
         cgsize_t data_size = 0;
         check(cg_ElementDataSize(fn_, base_, zone_, s, &data_size), place, "cannot read the size");
-        if (data_size != count * npe)
+        if (std::int64_t(data_size) != std::int64_t(count) * npe)
           fail(place, "ElementConnectivity has " + std::to_string(data_size) + " entries for " +
                           std::to_string(count) + " elements");
         std::vector<cgsize_t> conn(static_cast<std::size_t>(data_size));
@@ -581,6 +588,7 @@ class Reader {
       }
       cgsize_t data_size = 0;
       check(cg_ElementDataSize(fn_, base_, zone_, s, &data_size), place, "cannot read the size");
+      plausible(place, data_size, sizeof(cgsize_t), "ElementConnectivity entries");
       std::vector<cgsize_t> conn(static_cast<std::size_t>(data_size)),
           offsets(std::size_t(count) + 1);
       std::vector<cgsize_t> parent(parent_flag ? std::size_t(count) * 4 : 0);
@@ -644,6 +652,8 @@ class Reader {
       const bool range = ptset == PointRange || ptset == ElementRange;
       const bool list = ptset == PointList || ptset == ElementList;
       if ((!range && !list) || npnts < 0 || (range && npnts != 2)) continue;
+      plausible(place, npnts, sizeof(cgsize_t), "points");
+      if (normal_size > 0) plausible(place, normal_size, sizeof(double), "normal values");
       std::vector<cgsize_t> points(static_cast<std::size_t>(npnts));
       std::vector<double> normals(normal_size > 0 ? std::size_t(normal_size) : 0);
       check(cg_boco_read(fn_, base_, zone_, b, points.data(),
@@ -774,6 +784,19 @@ class Reader {
   const int base_ = 1, zone_ = 1;
   std::string base_name_, zone_path_;
   cgsize_t num_verts_ = 0;
+  std::uintmax_t file_bytes_ = 0;
+
+  // A count read from the file, before memory is reserved for it: `entries` of `bytes` each
+  // must fit in 256 times the file (a bound no uncompressed or deflated mesh file reaches: a
+  // deflated structured connectivity shrinks about 100:1, bench/README.md), plus 1 MiB, so a
+  // damaged count fails here instead of reserving gigabytes.
+  void plausible(const std::string& place, cgsize_t entries, std::size_t bytes,
+                 const char* what) const {
+    if (entries < 0 ||
+        double(entries) * double(bytes) > 256.0 * double(file_bytes_) + double(1 << 20))
+      fail(place, std::to_string(entries) + " " + what + " cannot be in a file of " +
+                      std::to_string(file_bytes_) + " bytes (damaged file?)");
+  }
 };
 
 }  // namespace

@@ -2,6 +2,7 @@
 // with an InputError; any other exception fails the test, a crash fails the run.
 #include <gtest/gtest.h>
 #include <aftmesh/core/error.hpp>
+#include <aftmesh/solver_io/cgns.hpp>
 #include <aftmesh/solver_io/gmsh.hpp>
 #include <aftmesh/solver_io/medit.hpp>
 #include <aftmesh/solver_io/medit_sol.hpp>
@@ -20,6 +21,8 @@ bool read_by_extension(const fs::path& path) {
     read_gmsh(p);
   } else if (ext == ".mesh") {
     read_medit(p);
+  } else if (ext == ".cgns") {
+    read_cgns(p);
   } else if (ext == ".sol") {
     Mesh2 square;
     square.coords = {0, 0, 1, 0, 1, 1, 0, 1};
