@@ -80,6 +80,59 @@ std::vector<Matrix<Dim>> metric_of(const SimplexMesh<Dim>& m, const std::string&
   return out;
 }
 
+// A metric file's metrics bounded as computed metrics are (--hmin, --hmax, --max-aspect; by
+// default 1e-7 and 1 times the solution mesh's diameter, aspect 1e6), with a warning for each
+// bound that changed something: how many vertices, and how far past the bound they were. A
+// size of 1e-12 or an anisotropy of 1e8 in a file otherwise asks for a mesh that never ends.
+template <int Dim>
+void bound_file_metric(std::vector<Matrix<Dim>>& metric, const MetricCliOptions& o,
+                       const SimplexMesh<Dim>& mesh, const std::string& path) {
+  const double d = diameter(mesh);
+  const double h_max = o.h_max > 0 ? o.h_max : d, h_min = o.h_min > 0 ? o.h_min : d * 1e-7;
+  if (h_min > h_max)
+    throw InputError("--hmin", "",
+                     "h_min " + std::to_string(h_min) + " is above h_max " + std::to_string(h_max));
+  const MetricBoundsReport r = bound_metrics(metric, h_min, h_max, o.max_aspect);
+  const std::string of = " of " + std::to_string(metric.size()) + " vertices";
+  if (r.below_h_min)
+    std::fprintf(stderr,
+                 "aftmesh: warning: %s: metric: %zu%s ask for sizes below h_min = %g (down to "
+                 "%g): raised to h_min (--hmin)\n",
+                 path.c_str(), r.below_h_min, of.c_str(), h_min, r.smallest_size);
+  if (r.above_h_max)
+    std::fprintf(stderr,
+                 "aftmesh: warning: %s: metric: %zu%s ask for sizes above h_max = %g (up to "
+                 "%g): lowered to h_max (--hmax)\n",
+                 path.c_str(), r.above_h_max, of.c_str(), h_max, r.largest_size);
+  if (r.above_aspect)
+    std::fprintf(stderr,
+                 "aftmesh: warning: %s: metric: %zu%s ask for an aspect ratio above %g (up to "
+                 "%g): limited to it (--max-aspect)\n",
+                 path.c_str(), r.above_aspect, of.c_str(), o.max_aspect, r.largest_aspect);
+  if (o.gradation <= 0) {
+    // An ungraded metric that jumps by orders of magnitude over one edge still meshes, but the
+    // front retries most sides there and the mesh conforms poorly (docs/remesh.md, Known
+    // limits): say so, and how to grade it.
+    constexpr double steep = 10;
+    const std::size_t jumps = count_gradation_violations(mesh, metric, steep, 1e-6);
+    if (jumps)
+      std::fprintf(stderr,
+                   "aftmesh: warning: %s: metric: at %zu edges the size changes by more than %gx "
+                   "per unit metric length: the front is slow and the mesh poor on such a "
+                   "metric (--gradation 1.5 grades it)\n",
+                   path.c_str(), jumps, steep);
+  } else {
+    GradationOptions g;
+    g.beta = o.gradation;
+    const GradationStats s = grade_metric(mesh, metric, g);
+    std::printf("gradation %g of the file's metric: %d passes, %zu corrections%s\n", o.gradation,
+                s.passes, s.corrections, s.converged ? "" : " (not converged)");
+    const MetricBoundsReport again = bound_metrics(metric, h_min, h_max, o.max_aspect);
+    if (again.changed_vertices)
+      std::printf("bounds applied again at %zu vertices\n", again.changed_vertices);
+  }
+}
+
 template <int Dim>
 bool same_vertices(const SimplexMesh<Dim>& a, const SimplexMesh<Dim>& b) {
   return a.coords == b.coords;
@@ -112,7 +165,8 @@ int run_remesh(const RemeshCommandOptions& o, Mesh2 mesh) {
       AnyMesh read = read_mesh(o.metric_file);
       auto* m = std::get_if<Mesh2>(&read);
       if (!m) throw InputError(o.metric_file, "", "a 3D metric for a 2D mesh");
-      const std::vector<Matrix<2>> metric = metric_of(*m, o.metric_file);
+      std::vector<Matrix<2>> metric = metric_of(*m, o.metric_file);
+      bound_file_metric(metric, o.metric, *m, o.metric_file);
       if (same_vertices(*m, mesh)) {
         result = remesh<2>(mesh, metric, r, o.solution);
       } else {

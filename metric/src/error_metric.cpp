@@ -304,6 +304,42 @@ LpMetric<Dim> lp_metric(const SimplexMesh<Dim>& mesh, const std::vector<FieldHes
   return lp_metric_of<Dim>(mesh, fields, options, false);
 }
 
+template <int Dim>
+MetricBoundsReport bound_metrics(std::vector<Matrix<Dim>>& metric, double h_min, double h_max,
+                                 double max_aspect) {
+  MetricBoundsReport r;
+  const double lo = 1 / (h_max * h_max), hi = 1 / (h_min * h_min);
+  for (Matrix<Dim>& m : metric) {
+    if (!m.allFinite()) {
+      ++r.skipped;
+      continue;
+    }
+    Eigen::SelfAdjointEigenSolver<Matrix<Dim>> eig(m);
+    Vector<Dim> lambda = eig.eigenvalues();  // ascending
+    if (!(lambda[0] > 0) || !lambda.allFinite()) {
+      ++r.skipped;
+      continue;
+    }
+    r.smallest_size = std::min(r.smallest_size, 1 / std::sqrt(lambda[Dim - 1]));
+    r.largest_size = std::max(r.largest_size, 1 / std::sqrt(lambda[0]));
+    const double aspect = std::sqrt(lambda[Dim - 1] / lambda[0]);
+    r.largest_aspect = std::max(r.largest_aspect, aspect);
+    bool changed = false;
+    if (lambda[Dim - 1] > hi) ++r.below_h_min, changed = true;
+    if (lambda[0] < lo) ++r.above_h_max, changed = true;
+    for (int i = 0; i < Dim; ++i) lambda[i] = std::clamp(lambda[i], lo, hi);
+    const double floor = lambda[Dim - 1] / (max_aspect * max_aspect);
+    if (lambda[0] < floor * (1 - 1e-12)) ++r.above_aspect, changed = true;
+    for (int i = 0; i < Dim; ++i) lambda[i] = std::max(lambda[i], floor);
+    if (!changed) continue;
+    ++r.changed_vertices;
+    m = eig.eigenvectors() * lambda.asDiagonal() * eig.eigenvectors().transpose();
+  }
+  return r;
+}
+
+template MetricBoundsReport bound_metrics<2>(std::vector<Matrix<2>>&, double, double, double);
+template MetricBoundsReport bound_metrics<3>(std::vector<Matrix<3>>&, double, double, double);
 template LpMetric<2> lp_metric<2>(const SimplexMesh<2>&, const std::vector<Matrix<2>>&,
                                   const LpMetricOptions&);
 template LpMetric<3> lp_metric<3>(const SimplexMesh<3>&, const std::vector<Matrix<3>>&,

@@ -1,7 +1,6 @@
 #include <aftmesh/core/error.hpp>
 #include <aftmesh/metric/solution_metric.hpp>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -27,22 +26,6 @@ std::string field_list(const std::vector<Field>& fields) {
   std::string s = "the file's vertex fields are:";
   for (const Field& f : fields) s += " " + f.name;
   return s;
-}
-
-// The bounds of the Lp metric applied once more: eigenvalues in [1/h_max², 1/h_min²], the
-// smaller ones at least λ_max / A². True when the metric changed.
-template <int Dim>
-bool bound(Matrix<Dim>& m, const LpMetricOptions& o) {
-  Eigen::SelfAdjointEigenSolver<Matrix<Dim>> eig(m);
-  Vector<Dim> lambda = eig.eigenvalues();
-  const Vector<Dim> before = lambda;
-  const double lo = 1 / (o.h_max * o.h_max), hi = 1 / (o.h_min * o.h_min);
-  for (int i = 0; i < Dim; ++i) lambda[i] = std::clamp(lambda[i], lo, hi);
-  const double floor = lambda.maxCoeff() / (o.max_aspect * o.max_aspect);
-  for (int i = 0; i < Dim; ++i) lambda[i] = std::max(lambda[i], floor);
-  if ((lambda - before).cwiseAbs().maxCoeff() <= 1e-12 * before.cwiseAbs().maxCoeff()) return false;
-  m = eig.eigenvectors() * lambda.asDiagonal() * eig.eigenvectors().transpose();
-  return true;
 }
 
 }  // namespace
@@ -139,7 +122,9 @@ std::vector<Matrix<Dim>> solution_metric(const SimplexMesh<Dim>& mesh,
     r.seconds_gradation = seconds_since(start);
   }
   if (options.smooth || options.gradation)
-    for (Matrix<Dim>& m : metric) r.bounded_after += bound(m, options.lp);
+    r.bounded_after =
+        bound_metrics(metric, options.lp.h_min, options.lp.h_max, options.lp.max_aspect)
+            .changed_vertices;
   r.complexity = complexity(mesh, metric);
   return metric;
 }

@@ -144,8 +144,8 @@ Boundary2 discretize_boundary(const Domain2& domain, const SizeField<2>& field,
                        "the size field asks for about " + format_count(predicted) +
                            " triangles, more than the limit of " +
                            format_count(limits.max_triangles) +
-                           " (check the spacing's units; `aftmesh mesh --max-elements N` raises "
-                           "the limit)");
+                           " (check the spacing's units; --max-elements N of aftmesh mesh and "
+                           "remesh raises the limit)");
   }
   Boundary2 out;
   std::vector<std::vector<Vector<2>>> rings;

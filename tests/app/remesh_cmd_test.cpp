@@ -88,6 +88,52 @@ TEST(RemeshCmd, UsesAMetricFileFromAftmeshMetric) {
   EXPECT_NE(r.err.find("no vertex field 'metric'"), std::string::npos) << r.err;
 }
 
+// A metric file (Medit .mesh + .sol, as Mmg users have them) with one vertex asking for a
+// size of 1e-8 across and 1 along (anisotropy 1e8) and one asking for 1e10: both are bounded,
+// each bound with a warning that says how many vertices and how far past it they were; the
+// ungraded jump gets a warning naming --gradation, and with it the run is graded and quick.
+TEST(RemeshCmd, DegenerateMetricFileIsBoundedWithWarnings) {
+  const std::string mesh = temp("degenerate_metric.mesh"), out = temp("degenerate_out.mesh");
+  Result r = run("mesh " AFTMESH_CASES "/square/domain.json --size 0.1 -o " + mesh);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::size_t n = 0;
+  {
+    std::istringstream in(slurp(mesh));
+    for (std::string word; in >> word;)
+      if (word == "Vertices") {
+        in >> n;
+        break;
+      }
+  }
+  ASSERT_GT(n, 2u);
+  {
+    std::ofstream sol(temp("degenerate_metric.sol"));
+    sol << "MeshVersionFormatted 2\nDimension 2\nSolAtVertices\n" << n << "\n1 3\n";
+    sol << "1e16 0 1\n1e-20 0 1e-20\n";
+    for (std::size_t i = 2; i < n; ++i) sol << "100 0 100\n";
+    sol << "End\n";
+  }
+  const std::string of = " of " + std::to_string(n) + " vertices";
+  r = run("remesh " + mesh + " --metric " + mesh + " --hmin 1e-3 --max-aspect 100 -o " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("metric: 1" + of + " ask for sizes below h_min = 0.001 (down to 1e-08)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("metric: 1" + of + " ask for sizes above h_max = 1.41421 (up to 1e+10)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("metric: 1" + of + " ask for an aspect ratio above 100 (up to 1e+08)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("the size changes by more than 10x per unit metric length"),
+            std::string::npos)
+      << r.err;
+  r = run("remesh " + mesh + " --metric " + mesh + " --hmin 1e-3 --gradation 1.5 -o " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("gradation 1.5 of the file's metric"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("per unit metric length"), std::string::npos) << r.err;
+}
+
 TEST(RemeshCmd, AnalyticMetricPasses) {
   const std::string sol = solution("analytic"), out = temp("linear2d.h5");
   const Result r = run("remesh " + sol + " --metric-analytic linear2d --passes 3 -o " + out);

@@ -430,5 +430,40 @@ TEST(LpMetric, Deterministic) {
   for (Id v = 0; v < mesh.num_verts(); ++v) EXPECT_EQ(a.metric[v], b.metric[v]);
 }
 
+// bound_metrics: each bound exactly, in the metric's own frame (rotated by 30 degrees), the
+// counts and the extremes before the bounds; a metric that is not SPD is left for the caller.
+TEST(BoundMetrics, EachBoundExactlyAndNonSpdLeftAlone) {
+  const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
+  Matrix<2> r;
+  r << c, -s, s, c;
+  const auto rotated = [&](double l0, double l1) {
+    return Matrix<2>(r * Vector<2>(l0, l1).asDiagonal() * r.transpose());
+  };
+  Matrix<2> nan = Matrix<2>::Identity();
+  nan(0, 0) = std::nan("");
+  // (An anisotropy of 1e8 is beyond what a rotated double matrix resolves: its small
+  // eigenvalue drowns in the round-off of the large one.)
+  std::vector<Matrix<2>> m = {rotated(1e12, 1),       // size 1e-6 across, 1 along: A = 1e6
+                              rotated(1e-20, 1e-20),  // size 1e10
+                              rotated(4, 1),          // inside every bound
+                              rotated(-1, 1), nan};
+  const std::vector<Matrix<2>> before = m;
+  const MetricBoundsReport b = bound_metrics(m, 1e-3, 10, 100);
+  EXPECT_EQ(b.below_h_min, 1u);
+  EXPECT_EQ(b.above_h_max, 1u);
+  EXPECT_EQ(b.above_aspect, 1u);
+  EXPECT_EQ(b.skipped, 2u);
+  EXPECT_EQ(b.changed_vertices, 2u);
+  EXPECT_NEAR(b.smallest_size, 1e-6, 1e-15);
+  EXPECT_NEAR(b.largest_size, 1e10, 1e-2);
+  EXPECT_NEAR(b.largest_aspect, 1e6, 1e2);  // the small eigenvalue to about 1e-4
+  // 1e12 -> 1/h_min² = 1e6; 1 -> λ_max / A² = 100.
+  EXPECT_TRUE(m[0].isApprox(rotated(1e6, 100), 1e-12)) << m[0];
+  EXPECT_TRUE(m[1].isApprox(rotated(1e-2, 1e-2), 1e-12)) << m[1];
+  EXPECT_EQ(m[2], before[2]);
+  EXPECT_EQ(m[3], before[3]);
+  EXPECT_TRUE(std::isnan(m[4](0, 0)));
+}
+
 }  // namespace
 }  // namespace aftmesh

@@ -105,6 +105,26 @@ double complexity(const SimplexMesh<Dim>& mesh, const std::vector<Matrix<Dim>>& 
 template <int Dim>
 std::vector<double> vertex_volumes(const SimplexMesh<Dim>& mesh);
 
+// What bound_metrics changed, and how far the metrics were past the bounds before.
+struct MetricBoundsReport {
+  std::size_t below_h_min = 0;   // vertices with a size below h_min (raised to it)
+  std::size_t above_h_max = 0;   // vertices with a size above h_max (lowered to it)
+  std::size_t above_aspect = 0;  // vertices with an aspect ratio above the largest
+  std::size_t skipped = 0;       // not finite or not positive definite: left for the caller
+  std::size_t changed_vertices = 0;
+  double smallest_size = std::numeric_limits<double>::infinity();  // before the bounds
+  double largest_size = 0;
+  double largest_aspect = 1;
+};
+
+// The bounds of the Lp metric above applied to given metrics (a metric file, a metric after
+// gradation or smoothing): eigenvalues into [1/h_max², 1/h_min²], then the smaller ones raised
+// to λ_max / A². A metric that is not finite or not positive definite is left as it is and
+// counted in `skipped`, for the caller's own check to reject with its message.
+template <int Dim>
+MetricBoundsReport bound_metrics(std::vector<Matrix<Dim>>& metric, double h_min, double h_max,
+                                 double max_aspect);
+
 // The constant c_d of the local interpolation error model: 1/8 in 2D, 1/10 in 3D.
 template <int Dim>
 constexpr double interpolation_error_constant() {
@@ -119,6 +139,10 @@ extern template LpMetric<2> lp_metric<2>(const SimplexMesh<2>&, const std::vecto
                                          const LpMetricOptions&);
 extern template LpMetric<3> lp_metric<3>(const SimplexMesh<3>&, const std::vector<FieldHessian<3>>&,
                                          const LpMetricOptions&);
+extern template MetricBoundsReport bound_metrics<2>(std::vector<Matrix<2>>&, double, double,
+                                                    double);
+extern template MetricBoundsReport bound_metrics<3>(std::vector<Matrix<3>>&, double, double,
+                                                    double);
 extern template double complexity<2>(const SimplexMesh<2>&, const std::vector<Matrix<2>>&);
 extern template double complexity<3>(const SimplexMesh<3>&, const std::vector<Matrix<3>>&);
 extern template std::vector<double> vertex_volumes<2>(const SimplexMesh<2>&);
