@@ -322,14 +322,18 @@ MetricBoundsReport bound_metrics(std::vector<Matrix<Dim>>& metric, double h_min,
     }
     r.smallest_size = std::min(r.smallest_size, 1 / std::sqrt(lambda[Dim - 1]));
     r.largest_size = std::max(r.largest_size, 1 / std::sqrt(lambda[0]));
-    const double aspect = std::sqrt(lambda[Dim - 1] / lambda[0]);
-    r.largest_aspect = std::max(r.largest_aspect, aspect);
+    r.largest_aspect = std::max(r.largest_aspect, std::sqrt(lambda[Dim - 1] / lambda[0]));
+    // Past a bound by more than the eigen-solver's round-off (a few ulps of λ_max): a metric
+    // that an earlier bound left exactly on h_min or h_max is not counted again.
+    const double noise = 1e-12 * lambda[Dim - 1];
+    const double inv_aspect2 = 1 / (max_aspect * max_aspect);
     bool changed = false;
-    if (lambda[Dim - 1] > hi) ++r.below_h_min, changed = true;
-    if (lambda[0] < lo) ++r.above_h_max, changed = true;
+    if (lambda[Dim - 1] > hi + noise) ++r.below_h_min, changed = true;
+    if (lambda[0] < lo - noise) ++r.above_h_max, changed = true;
+    if (lambda[0] < lambda[Dim - 1] * inv_aspect2 - noise) ++r.above_aspect;  // as asked
     for (int i = 0; i < Dim; ++i) lambda[i] = std::clamp(lambda[i], lo, hi);
-    const double floor = lambda[Dim - 1] / (max_aspect * max_aspect);
-    if (lambda[0] < floor * (1 - 1e-12)) ++r.above_aspect, changed = true;
+    const double floor = lambda[Dim - 1] * inv_aspect2;
+    if (lambda[0] < floor - noise) changed = true;  // still too stretched after the clamps
     for (int i = 0; i < Dim; ++i) lambda[i] = std::max(lambda[i], floor);
     if (!changed) continue;
     ++r.changed_vertices;

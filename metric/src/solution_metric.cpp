@@ -122,6 +122,8 @@ std::vector<Matrix<Dim>> solution_metric(const SimplexMesh<Dim>& mesh,
     r.seconds_gradation = seconds_since(start);
   }
   if (options.smooth || options.gradation)
+    // (SPD by construction here: the smoothing fits log-metrics, the gradation intersects SPD
+    // metrics; bound_metrics would leave a non-SPD one as it is, counted in `skipped`.)
     r.bounded_after =
         bound_metrics(metric, options.lp.h_min, options.lp.h_max, options.lp.max_aspect)
             .changed_vertices;

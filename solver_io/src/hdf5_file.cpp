@@ -99,8 +99,9 @@ void unshuffle(const unsigned char* in, unsigned char* out, std::size_t n, std::
 }
 
 // HDF5's deflate filter stores each chunk as a zlib stream (RFC 1950), what zlib's compress2
-// makes and uncompress reads. libdeflate writes and reads the same format 2-3x faster than zlib
-// at the same level (bench/README.md), so every reader still sees an ordinary deflate dataset.
+// makes and uncompress reads. libdeflate writes and reads the same format about twice as fast
+// as zlib at the same level (bench/README.md), so every reader still sees an ordinary deflate
+// dataset.
 struct CompressorFree {
   void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
 };
@@ -484,6 +485,10 @@ std::string File::read_string_attribute(const std::string& object, const std::st
   Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(mem.get(), n);
   H5Tset_cset(mem.get(), cset);
+  // Null-padded in memory: a null-terminated memory type of n bytes keeps n - 1 characters, and
+  // a null- or space-padded string that fills its n bytes (h5py's np.bytes_ attributes, Fortran's
+  // CHARACTER*7 'aftmesh') lost its last one. Found by hdf5_fuzz's chunked seed.
+  H5Tset_strpad(mem.get(), H5T_STR_NULLPAD);
   if (H5Aread(a.get(), mem.get(), v.data()) < 0) throw InputError(shown_, place, "unreadable");
   v.resize(std::min(v.find('\0'), v.size()));
   while (!v.empty() && v.back() == ' ') v.pop_back();  // Fortran's space padding

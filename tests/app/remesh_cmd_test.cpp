@@ -128,10 +128,14 @@ TEST(RemeshCmd, DegenerateMetricFileIsBoundedWithWarnings) {
   EXPECT_NE(r.err.find("the size changes by more than 10x per unit metric length"),
             std::string::npos)
       << r.err;
+  // Graded: the bounds first (their warnings still come), then the gradation, which corrects
+  // the jumps around the two vertices.
   r = run("remesh " + mesh + " --metric " + mesh + " --hmin 1e-3 --gradation 1.5 -o " + out);
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("gradation 1.5 of the file's metric"), std::string::npos) << r.out;
-  EXPECT_EQ(r.err.find("per unit metric length"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("ask for sizes below h_min = 0.001"), std::string::npos) << r.err;
+  const std::size_t at = r.out.find("gradation 1.5 of the file's metric: ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find(" 0 corrections", at), std::string::npos) << r.out;
 }
 
 TEST(RemeshCmd, AnalyticMetricPasses) {

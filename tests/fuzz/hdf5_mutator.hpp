@@ -1,7 +1,8 @@
 #pragma once
 // A libFuzzer custom mutator for HDF5 files (hdf5_fuzz, cgns_fuzz): it mutates only the raw
-// data of the file's contiguous datasets (coordinates, connectivity, markers, fields, CGNS
-// node data) and keeps the file's metadata (superblock, object headers, heaps, B-trees) intact.
+// data of the file's datasets (coordinates, connectivity, markers, fields, CGNS node data: the
+// contiguous ones whole, the chunked ones chunk by chunk) and keeps the file's metadata
+// (superblock, object headers, heaps, B-trees) intact.
 //
 // Why not every byte: byte-level mutation of the metadata fuzzes libhdf5 itself, and Debian 12's
 // libhdf5 1.10.8 fails within a minute (ASan: memcpy-param-overlap in H5HG_read while reading a
@@ -47,10 +48,25 @@ inline std::vector<std::pair<std::size_t, std::size_t>> hdf5_data_regions(const 
         if (info->type != H5O_TYPE_DATASET) return 0;
         const hid_t d = H5Dopen2(v.file, name, H5P_DEFAULT);
         if (d < 0) return 0;
-        const haddr_t offset = H5Dget_offset(d);  // HADDR_UNDEF unless contiguous and allocated
-        const hsize_t bytes = H5Dget_storage_size(d);
-        if (offset != HADDR_UNDEF && bytes > 0 && offset + bytes <= v.image_size)
-          v.regions->push_back({std::size_t(offset), std::size_t(bytes)});
+        const auto add = [&](haddr_t offset, hsize_t bytes) {
+          if (offset != HADDR_UNDEF && bytes > 0 && bytes <= v.image_size &&
+              offset <= v.image_size - bytes)
+            v.regions->push_back({std::size_t(offset), std::size_t(bytes)});
+        };
+        // Contiguous: one region (H5Dget_offset is HADDR_UNDEF for other layouts). Chunked:
+        // each stored chunk, compressed or not (mutated deflate streams reach the inflate path).
+        add(H5Dget_offset(d), H5Dget_storage_size(d));
+        const hid_t space = H5Dget_space(d);
+        hsize_t chunks = 0;
+        if (space >= 0 && H5Dget_num_chunks(d, space, &chunks) >= 0)
+          for (hsize_t k = 0; k < chunks && k < 64; ++k) {
+            haddr_t address = HADDR_UNDEF;
+            hsize_t stored = 0;
+            unsigned mask = 0;
+            if (H5Dget_chunk_info(d, space, k, nullptr, &mask, &address, &stored) >= 0)
+              add(address, stored);
+          }
+        if (space >= 0) H5Sclose(space);
         H5Dclose(d);
         return 0;
       },
@@ -66,6 +82,9 @@ inline std::size_t mutate_hdf5_data(std::uint8_t* data, std::size_t size, std::s
                                     unsigned seed) {
   static const bool whole_file = std::getenv("AFTMESH_FUZZ_BYTES") != nullptr;
   if (whole_file) return LLVMFuzzerMutate(data, size, max_size);
+  // libFuzzer asks for at most max_size bytes (below size when it minimizes a crash): cut the
+  // file there, which HDF5 reads as a truncated file.
+  if (size > max_size) return max_size;
   const auto regions = hdf5_data_regions(data, size);
   if (regions.empty()) return size;  // not an HDF5 file we can open: leave it as it is
   std::minstd_rand rng(seed);

@@ -446,7 +446,9 @@ TEST(BoundMetrics, EachBoundExactlyAndNonSpdLeftAlone) {
   std::vector<Matrix<2>> m = {rotated(1e12, 1),       // size 1e-6 across, 1 along: A = 1e6
                               rotated(1e-20, 1e-20),  // size 1e10
                               rotated(4, 1),          // inside every bound
-                              rotated(-1, 1), nan};
+                              rotated(-1, 1),        nan,
+                              rotated(1e6, 1e2),     // exactly h_min and exactly A = 100
+                              rotated(1e-2, 1e-2)};  // exactly h_max
   const std::vector<Matrix<2>> before = m;
   const MetricBoundsReport b = bound_metrics(m, 1e-3, 10, 100);
   EXPECT_EQ(b.below_h_min, 1u);
@@ -463,6 +465,9 @@ TEST(BoundMetrics, EachBoundExactlyAndNonSpdLeftAlone) {
   EXPECT_EQ(m[2], before[2]);
   EXPECT_EQ(m[3], before[3]);
   EXPECT_TRUE(std::isnan(m[4](0, 0)));
+  // On the bounds (to the eigen-solver's round-off): neither counted nor changed.
+  EXPECT_EQ(m[5], before[5]);
+  EXPECT_EQ(m[6], before[6]);
 }
 
 }  // namespace

@@ -242,6 +242,39 @@ TEST_F(Hdf5FileTest, NanAndInfAreRejected) {
   EXPECT_EQ(input_error([&] { in.read<double>("/y", 2); }), p + ":/y: Inf at row 2, column 0");
 }
 
+// Fixed-length string attributes that fill their bytes, as h5py writes np.bytes_ (null-padded)
+// and Fortran writes CHARACTER*N (space-padded), and a null-terminated one with its
+// terminator: each reads back whole. (Read into a null-terminated memory type, the first two
+// lost their last character: "aftmes".)
+TEST_F(Hdf5FileTest, FixedLengthStringAttributesOfEveryPaddingReadWhole) {
+  {
+    RawFile f(path("strings.h5"));
+    const auto attribute = [&](const char* name, const char* text, std::size_t size,
+                               H5T_str_t pad) {
+      const hid_t type = H5Tcopy(H5T_C_S1);
+      H5Tset_size(type, size);
+      H5Tset_strpad(type, pad);
+      const hid_t space = H5Screate(H5S_SCALAR);
+      const hid_t a = H5Acreate2(f.id(), name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+      std::string bytes(text);
+      bytes.resize(size, pad == H5T_STR_SPACEPAD ? ' ' : '\0');
+      H5Awrite(a, type, bytes.data());
+      H5Aclose(a);
+      H5Sclose(space);
+      H5Tclose(type);
+    };
+    attribute("nullpad", "aftmesh", 7, H5T_STR_NULLPAD);
+    attribute("spacepad", "aftmesh", 7, H5T_STR_SPACEPAD);
+    attribute("spacepad_longer", "scalar", 10, H5T_STR_SPACEPAD);
+    attribute("nullterm", "aftmesh", 8, H5T_STR_NULLTERM);
+  }
+  const h5::File in = h5::File::open(path("strings.h5"));
+  EXPECT_EQ(in.read_string_attribute("/", "nullpad"), "aftmesh");
+  EXPECT_EQ(in.read_string_attribute("/", "spacepad"), "aftmesh");
+  EXPECT_EQ(in.read_string_attribute("/", "spacepad_longer"), "scalar");
+  EXPECT_EQ(in.read_string_attribute("/", "nullterm"), "aftmesh");
+}
+
 TEST_F(Hdf5FileTest, TypeChecks) {
   const std::vector<double> x = {0.5, 1};
   const std::vector<float> xf = {0.5f, 1};

@@ -107,12 +107,13 @@ std::vector<double> vertex_volumes(const SimplexMesh<Dim>& mesh);
 
 // What bound_metrics changed, and how far the metrics were past the bounds before.
 struct MetricBoundsReport {
-  std::size_t below_h_min = 0;   // vertices with a size below h_min (raised to it)
-  std::size_t above_h_max = 0;   // vertices with a size above h_max (lowered to it)
-  std::size_t above_aspect = 0;  // vertices with an aspect ratio above the largest
-  std::size_t skipped = 0;       // not finite or not positive definite: left for the caller
-  std::size_t changed_vertices = 0;
-  double smallest_size = std::numeric_limits<double>::infinity();  // before the bounds
+  // Vertices whose metric asked (before the bounds) for a size below h_min, a size above
+  // h_max, an aspect ratio above max_aspect; a vertex may count in several.
+  std::size_t below_h_min = 0, above_h_max = 0, above_aspect = 0;
+  std::size_t skipped = 0;           // not finite or not positive definite: left for the caller
+  std::size_t changed_vertices = 0;  // vertices whose metric the bounds changed
+  // Over every vertex not skipped, before the bounds.
+  double smallest_size = std::numeric_limits<double>::infinity();
   double largest_size = 0;
   double largest_aspect = 1;
 };
