@@ -9,7 +9,7 @@ aftmesh_require(LIBDEFLATE_FOUND libdeflate-dev "libdeflate")
 find_package(Threads REQUIRED)
 aftmesh_add_module(solver_io
   SOURCES src/atomic_file.cpp src/cgns.cpp src/gmsh.cpp src/hdf5_file.cpp src/hdf5_mesh.cpp
-    src/medit.cpp src/medit_sol.cpp src/mesh_file.cpp src/vtu.cpp src/xdmf.cpp
+    src/medit.cpp src/medit_sol.cpp src/mesh_file.cpp src/stl.cpp src/vtu.cpp src/xdmf.cpp
   PUBLIC_DEPS aftmesh::core
   PRIVATE_DEPS HDF5::HDF5 pugixml::pugixml PkgConfig::LIBDEFLATE Threads::Threads)
 

@@ -26,7 +26,7 @@ target_compile_definitions(remesh_tests PRIVATE
   AFTMESH_REMESH_DATA="${CMAKE_CURRENT_SOURCE_DIR}/remesh/data")
 aftmesh_add_test(solver_io_tests solver_io solver_io/medit_test.cpp solver_io/gmsh_test.cpp solver_io/vtu_test.cpp
   solver_io/hdf5_file_test.cpp solver_io/hdf5_mesh_test.cpp
-  solver_io/xdmf_test.cpp)
+  solver_io/xdmf_test.cpp solver_io/surface_io_test.cpp)
 # The HDF5 tests use solver_io's internal h5::File (solver_io/src) and make fixtures with the
 # raw HDF5 API.
 target_link_libraries(solver_io_tests PRIVATE HDF5::HDF5)

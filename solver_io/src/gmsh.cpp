@@ -183,6 +183,7 @@ class MshReader {
 
   void parse();
   AnyMesh build();
+  Mesh3 build_surface();
 
  private:
   // Places: "line N" in ASCII files; "byte N in $Section" in binary ones, N the offset of the
@@ -1027,11 +1028,41 @@ bool gmsh_holds(const Field& f, int dim) {
   }
 }
 
+// The triangles of the file, whatever else it holds, as the facets of a 3D mesh without
+// cells, with their physical groups as markers, in tag order; the nodes they use, in file
+// order. Fields are not read.
+Mesh3 MshReader::build_surface() {
+  const ElementList& triangles = elements_[1];
+  if (triangles.tags.empty())
+    throw InputError(path_, elements_place_, "no triangles in $Elements: not a surface mesh");
+  std::vector<Id> vertex(node_tags_.size(), no_id);
+  for (Id v : triangles.nodes) vertex[v] = 0;
+  Mesh3 mesh;
+  Id num_verts = 0;
+  for (std::size_t i = 0; i < vertex.size(); ++i) {
+    if (vertex[i] == no_id) continue;
+    vertex[i] = num_verts++;
+    mesh.coords.insert(mesh.coords.end(), xyz_.data() + 3 * i, xyz_.data() + 3 * i + 3);
+  }
+  for (Id t : order_by_tag(triangles.tags)) {
+    const Id* n = triangles.nodes.data() + 3 * std::size_t(t);
+    mesh.add_facet({vertex[n[0]], vertex[n[1]], vertex[n[2]]}, triangles.markers[t]);
+  }
+  return mesh;
+}
+
 AnyMesh read_gmsh(const std::string& path) {
   const MappedFile file(path);
   MshReader reader(path, file.text());
   reader.parse();
   return reader.build();
+}
+
+Mesh3 read_gmsh_surface(const std::string& path) {
+  const MappedFile file(path);
+  MshReader reader(path, file.text());
+  reader.parse();
+  return reader.build_surface();
 }
 
 template <int Dim>

@@ -41,7 +41,10 @@ constexpr Skipped skipped_sections[] = {
 
 }  // namespace
 
-AnyMesh read_medit(const std::string& path) {
+namespace {
+
+// surface: a surface mesh's triangles (read_medit_surface) instead of a 2D or volume mesh.
+AnyMesh read_medit_file(const std::string& path, bool surface) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open the file");
   std::ostringstream buffer;
@@ -117,6 +120,15 @@ AnyMesh read_medit(const std::string& path) {
   }
   if (dim == 0) throw InputError(path, "", "no Dimension keyword: not a Medit mesh");
   if (!seen_vertices) throw InputError(path, "", "no Vertices section");
+  if (surface) {
+    if (dim != 3) throw InputError(path, "", "Dimension 2: a surface mesh needs Dimension 3");
+    if (records[1].empty()) throw InputError(path, "", "no Triangles: not a surface mesh");
+    Mesh3 mesh;
+    mesh.coords = std::move(coords);
+    for (const auto& r : records[1])
+      mesh.add_facet({Id(r[0] - 1), Id(r[1] - 1), Id(r[2] - 1)}, int(r[3]));
+    return mesh;
+  }
 
   auto fill = [&](auto& mesh, const std::vector<std::vector<long long>>& cells,
                   const std::vector<std::vector<long long>>& facets) {
@@ -162,6 +174,14 @@ AnyMesh read_medit(const std::string& path) {
   Mesh3 mesh;
   fill(mesh, records[2], records[1]);
   return mesh;
+}
+
+}  // namespace
+
+AnyMesh read_medit(const std::string& path) { return read_medit_file(path, false); }
+
+Mesh3 read_medit_surface(const std::string& path) {
+  return std::get<Mesh3>(read_medit_file(path, true));
 }
 
 template <int Dim>

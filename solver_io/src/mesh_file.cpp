@@ -4,6 +4,7 @@
 #include <aftmesh/solver_io/hdf5_mesh.hpp>
 #include <aftmesh/solver_io/medit_sol.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
+#include <aftmesh/solver_io/stl.hpp>
 #include <aftmesh/solver_io/vtu.hpp>
 #include <aftmesh/solver_io/xdmf.hpp>
 
@@ -64,6 +65,14 @@ AnyMesh read_mesh(const std::string& path) {
   if (ext == ".cgns") return read_cgns(path);
   if (ext == ".vtu") throw InputError(path, "", "reading .vtu is not supported");
   unsupported(path, "read", ".mesh, .msh, .h5, .xdmf, .cgns");
+}
+
+Mesh3 read_surface_mesh(const std::string& path) {
+  const std::string ext = extension(path);
+  if (ext == ".stl") return read_stl(path);
+  if (ext == ".msh") return read_gmsh_surface(path);
+  if (ext == ".mesh") return read_medit_surface(path);
+  unsupported(path, "read a surface mesh from", ".stl, .msh, .mesh");
 }
 
 template <int Dim>

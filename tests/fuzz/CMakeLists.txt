@@ -17,8 +17,10 @@ aftmesh_add_fuzzer(hdf5_fuzz solver_io hdf5_fuzz.cpp)
 target_compile_definitions(hdf5_fuzz PRIVATE
   AFTMESH_FUZZ_XDMF_LAYOUT="${PROJECT_SOURCE_DIR}/tests/solver_io/data/dolfinx/square.xdmf")
 aftmesh_add_fuzzer(cgns_fuzz solver_io cgns_fuzz.cpp)
+aftmesh_add_fuzzer(stl_fuzz solver_io stl_fuzz.cpp)
 # Their mutator reads the file's layout through HDF5 (hdf5_mutator.hpp).
 target_link_libraries(hdf5_fuzz PRIVATE HDF5::HDF5)
 target_link_libraries(cgns_fuzz PRIVATE HDF5::HDF5)
 add_custom_target(fuzzers
-  DEPENDS gmsh_fuzz medit_fuzz medit_sol_fuzz domain_fuzz xdmf_fuzz hdf5_fuzz cgns_fuzz)
+  DEPENDS gmsh_fuzz medit_fuzz medit_sol_fuzz domain_fuzz xdmf_fuzz hdf5_fuzz cgns_fuzz
+    stl_fuzz)

@@ -58,6 +58,11 @@ enum class GmshFormat { ascii, binary };
 // Throws InputError naming the file and the place on any problem.
 AnyMesh read_gmsh(const std::string& path);
 
+// A surface mesh (#8's input): every triangle of the file as a facet of a 3D mesh without
+// cells, physical groups as markers; tetrahedra and fields are ignored. The surface is not
+// checked here (check_closed_surface in remesh/surface3d.hpp does).
+Mesh3 read_gmsh_surface(const std::string& path);
+
 // Writes atomically (AtomicFile); throws WorkError if the file cannot be written.
 template <int Dim>
 void write_gmsh(const std::string& path, const SimplexMesh<Dim>& mesh,

@@ -16,6 +16,11 @@ using AnyMesh = std::variant<Mesh2, Mesh3>;
 // Throws InputError naming the file and line on any problem.
 AnyMesh read_medit(const std::string& path);
 
+// A surface mesh (#8's input): the Triangles of a Dimension 3 file as the facets of a 3D mesh
+// without cells, their references as markers; Tetrahedra and Edges are ignored. Not checked
+// here (check_closed_surface in remesh/surface3d.hpp does).
+Mesh3 read_medit_surface(const std::string& path);
+
 // Writes atomically (AtomicFile); throws WorkError if the file cannot be written.
 template <int Dim>
 void write_medit(const std::string& path, const SimplexMesh<Dim>& mesh);

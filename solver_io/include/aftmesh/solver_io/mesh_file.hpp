@@ -23,6 +23,11 @@ namespace aftmesh {
 // content.
 AnyMesh read_mesh(const std::string& path);
 
+// A surface triangulation (the 3D generator's input, #8) as the facets of a 3D mesh without
+// cells: .stl (ASCII or binary; stl.hpp), .msh (every triangle; read_gmsh_surface), .mesh (the
+// Triangles; read_medit_surface). Unchecked: see check_closed_surface (remesh/surface3d.hpp).
+Mesh3 read_surface_mesh(const std::string& path);
+
 template <int Dim>
 void write_mesh(const std::string& path, const SimplexMesh<Dim>& mesh);
 
