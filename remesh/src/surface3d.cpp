@@ -116,16 +116,17 @@ ClosedSurface check_closed_surface(const SimplexMesh<3>& s, const std::string& f
              std::get<1>(edges[j]) == std::get<1>(edges[i]))
         ++j;
       const auto [a, b, f, k] = edges[i];
-      const std::string edge =
-          "edge " + std::to_string(a) + "-" + std::to_string(b) + " at " + where(point(a));
+      const auto edge = [&, a = a, b = b] {
+        return "edge " + std::to_string(a) + "-" + std::to_string(b) + " at " + where(point(a));
+      };
       if (j - i == 1)
         throw InputError(file, face_name(f),
-                         "not watertight: " + edge + " belongs to this face only (an open edge)");
+                         "not watertight: " + edge() + " belongs to this face only (an open edge)");
       if (j - i > 2) {
         std::string faces;
         for (std::size_t m = i; m < j; ++m) faces += " " + std::to_string(std::get<2>(edges[m]));
         throw InputError(file, face_name(f),
-                         "not manifold: " + edge + " is shared by " + std::to_string(j - i) +
+                         "not manifold: " + edge() + " is shared by " + std::to_string(j - i) +
                              " faces (" + faces.substr(1) + ")");
       }
       const auto [a2, b2, g, m] = edges[i + 1];
@@ -200,16 +201,32 @@ ClosedSurface check_closed_surface(const SimplexMesh<3>& s, const std::string& f
         int shared = 0;
         for (Id a : t)
           for (Id b : u) shared += a == b;
-        const predicates::Contact c =
-            predicates::triangle_triangle_3d(tp, {point(u[0]), point(u[1]), point(u[2])});
-        const std::string pair = "faces " + std::to_string(g) + " and " + std::to_string(f);
+        const std::array<const double*, 3> up = {point(u[0]), point(u[1]), point(u[2])};
+        const predicates::Contact c = predicates::triangle_triangle_3d(tp, up);
+        const auto pair = [&] {
+          return "faces " + std::to_string(g) + " and " + std::to_string(f);
+        };
         if (c == predicates::Contact::crossing)
-          throw InputError(file, pair,
+          throw InputError(file, pair(),
                            std::string(shared == 2 ? "they fold onto each other"
                                                    : "self-intersection: they cross") +
                                " near " + where(tp[0]));
-        if (c == predicates::Contact::touching && shared == 0)
-          throw InputError(file, pair, "self-intersection: they touch near " + where(tp[0]));
+        if (c != predicates::Contact::touching || shared == 2) return;
+        // Touching is allowed at the one shared vertex only: any contact beyond it reaches the
+        // edge opposite that vertex in one of the two faces.
+        bool beyond = shared == 0;
+        for (int side = 0; side < 2 && !beyond; ++side) {
+          const Face& x = side == 0 ? t : u;
+          const Face& y = side == 0 ? u : t;
+          const std::array<const double*, 3>& yp = side == 0 ? up : tp;
+          for (int k = 0; k < 3; ++k)
+            if (std::find(y.begin(), y.end(), x[k]) != y.end())
+              beyond =
+                  predicates::segment_triangle_3d(point(x[(k + 1) % 3]), point(x[(k + 2) % 3]),
+                                                  yp[0], yp[1], yp[2]) != predicates::Contact::none;
+        }
+        if (beyond)
+          throw InputError(file, pair(), "self-intersection: they touch near " + where(tp[0]));
       });
       tree.insert(f, bmin, bmax);
     }
@@ -269,24 +286,45 @@ ClosedSurface check_closed_surface(const SimplexMesh<3>& s, const std::string& f
     if ((k == outer) == (volume[k] > 0)) continue;
     for (Id f : shells[k]) std::swap(out.faces[f][1], out.faces[f][2]);
     volume[k] = -volume[k];
-    ++rep.flipped_shells;
-    rep.warnings.push_back("shell of face " + std::to_string(shells[k][0]) + " (" +
-                           std::to_string(shells[k].size()) +
-                           " faces) turned: " + (k == outer ? "the outer boundary" : "a cavity") +
-                           " had the domain on the negative side of its faces");
   }
-  for (Id f = 0; f < nf; ++f) {
-    const auto v = s.facet(f);
-    rep.flipped_faces += !has_directed_edge(out.faces[f], v[0], v[1]);
+  // Reported shell by shell against the input: a shell given the wrong way round as a whole is
+  // one turned shell; otherwise the faces that disagreed with their neighbours.
+  for (std::size_t k = 0; k < shells.size(); ++k) {
+    std::size_t differ = 0;
+    for (Id f : shells[k]) {
+      const auto v = s.facet(f);
+      differ += !has_directed_edge(out.faces[f], v[0], v[1]);
+    }
+    if (differ == shells[k].size()) {
+      ++rep.flipped_shells;
+      rep.warnings.push_back("shell of face " + std::to_string(shells[k][0]) + " (" +
+                             std::to_string(shells[k].size()) +
+                             " faces) turned: " + (k == outer ? "the outer boundary" : "a cavity") +
+                             " had the domain on the negative side of its faces");
+    } else if (differ > 0) {
+      rep.flipped_faces += differ;
+      rep.warnings.push_back("orientation repaired: " + std::to_string(differ) + " of " +
+                             std::to_string(shells[k].size()) + " faces of the shell of face " +
+                             std::to_string(shells[k][0]) +
+                             " turned to agree with their neighbours");
+    }
   }
-  if (rep.flipped_faces > 0 && rep.flipped_faces < std::size_t(nf))
-    rep.warnings.insert(rep.warnings.begin(),
-                        "orientation repaired: " + std::to_string(rep.flipped_faces) + " of " +
-                            std::to_string(nf) + " faces turned to agree with their neighbours");
 
   // Nesting: every cavity inside the outer shell and inside no other cavity (winding numbers
   // at one of its vertices; the shells do not meet, so each is 0 or ±1 up to round-off).
+  std::vector<std::array<double, 6>> bounds(shells.size());  // per shell: min xyz, max xyz
+  for (std::size_t k = 0; k < shells.size(); ++k) {
+    bounds[k] = {INFINITY, INFINITY, INFINITY, -INFINITY, -INFINITY, -INFINITY};
+    for (Id f : shells[k])
+      for (Id v : out.faces[f])
+        for (int c = 0; c < 3; ++c) {
+          bounds[k][c] = std::min(bounds[k][c], point(v)[c]);
+          bounds[k][3 + c] = std::max(bounds[k][3 + c], point(v)[c]);
+        }
+  }
   const auto winding = [&](std::size_t k, const double* p) {
+    for (int c = 0; c < 3; ++c)
+      if (p[c] < bounds[k][c] || p[c] > bounds[k][3 + c]) return 0.0;  // outside its box
     double sum = 0;
     for (Id f : shells[k]) {
       const Face& t = out.faces[f];

@@ -8,6 +8,7 @@
 #include <aftmesh/solver_io/vtu.hpp>
 #include <aftmesh/solver_io/xdmf.hpp>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -68,7 +69,8 @@ AnyMesh read_mesh(const std::string& path) {
 }
 
 Mesh3 read_surface_mesh(const std::string& path) {
-  const std::string ext = extension(path);
+  std::string ext = extension(path);  // CAD tools write PART.STL
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".stl") return read_stl(path);
   if (ext == ".msh") return read_gmsh_surface(path);
   if (ext == ".mesh") return read_medit_surface(path);

@@ -2,6 +2,7 @@
 #include <aftmesh/solver_io/stl.hpp>
 
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -103,15 +104,17 @@ class AsciiReader {
   }
   double number() {
     const std::string_view t = word("a number");
+    // from_chars takes no leading '+', which some writers put before every number.
+    const std::string_view u = !t.empty() && t[0] == '+' ? t.substr(1) : t;
     double x = 0;
-    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), x);
-    if (ec != std::errc() || end != t.data() + t.size())
+    const auto [end, ec] = std::from_chars(u.data(), u.data() + u.size(), x);
+    if (u.empty() || ec != std::errc() || end != u.data() + u.size())
       fail("expected a number, found '" + std::string(t) + "'");
     if (!std::isfinite(x)) fail("a coordinate is not finite: '" + std::string(t) + "'");
     return x;
   }
-  void skip_line() {
-    while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
+  void skip_line() {  // to the end of the line, whether it ends in \n, \r\n or \r
+    while (pos_ < text_.size() && text_[pos_] != '\n' && text_[pos_] != '\r') ++pos_;
   }
 
   const std::string& path_;

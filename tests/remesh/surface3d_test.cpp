@@ -110,23 +110,24 @@ TEST(ClosedSurface, ReversedAndMixedOrientationsAreRepaired) {
   const ClosedSurface all = check_closed_surface(box_surface(0, 1, 2, false), "cube", &r);
   EXPECT_NEAR(all.volume, 1.0, 1e-14);
   EXPECT_EQ(r.flipped_shells, 1u);
-  EXPECT_EQ(r.flipped_faces, all.faces.size());
+  EXPECT_EQ(r.flipped_faces, 0u);  // a turned shell, not repaired faces
   ASSERT_EQ(r.warnings.size(), 1u);
   EXPECT_NE(r.warnings[0].find("turned"), std::string::npos);
-  // Random faces turned (fixed seed): exactly those come back, whichever face the walk starts
-  // from, and the result is the correctly oriented surface.
+  // Random faces turned (fixed seed), face 0 among them so that the walk starts from a wrong
+  // face: exactly those come back, and the result is the correctly oriented surface.
   const Mesh3 good = box_surface(0, 1, 4);
   Mesh3 mixed = good;
   std::mt19937 rng(7);
   std::size_t turned = 0;
   for (Id f = 0; f < mixed.num_facets(); ++f)
-    if (rng() % 3 == 0) {
+    if (f == 0 || rng() % 3 == 0) {
       std::swap(mixed.facet2vert[3 * f + 1], mixed.facet2vert[3 * f + 2]);
       ++turned;
     }
   ASSERT_GT(turned, 0u);
   const ClosedSurface s = check_closed_surface(mixed, "cube", &r);
   EXPECT_EQ(r.flipped_faces, turned);
+  EXPECT_EQ(r.flipped_shells, 0u);
   EXPECT_NEAR(s.volume, 1.0, 1e-14);
   for (Id f = 0; f < good.num_facets(); ++f)
     EXPECT_TRUE(
@@ -148,6 +149,10 @@ TEST(ClosedSurface, CavitiesAreShellsFacingTheDomain) {
   EXPECT_EQ(s.shells, 2);
   EXPECT_NEAR(s.volume, 1 - 0.4 * 0.4 * 0.4, 1e-15);
   EXPECT_EQ(r.flipped_shells, 1u);
+  EXPECT_EQ(r.flipped_faces, 0u);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("a cavity had the domain on the negative side"), std::string::npos)
+      << r.warnings[0];
   for (std::size_t f = 0; f < s.faces.size(); ++f) EXPECT_EQ(s.shell[f], f < 48 ? 0 : 1) << f;
   // Given the other way round (the cavity first in the file), the larger is still the outer.
   Mesh3 swapped = box_surface(0.3, 0.7, 1, false);
@@ -213,10 +218,26 @@ TEST(ClosedSurface, EachDefectIsNamed) {
       if (x == b) x = a;
     EXPECT_NE(error_of(m).find("pinched at (1, 1, 1)"), std::string::npos) << error_of(m);
   }
-  {  // two cubes crossing
+  {  // two cubes crossing (in general position: no edge meets the other's faces in a vertex)
     Mesh3 m = box_surface(0, 1, 1);
-    append(m, box_surface(0.5, 1.5, 1));
-    EXPECT_NE(error_of(m).find("self-intersection: they"), std::string::npos) << error_of(m);
+    Mesh3 other = box_surface(0.37, 1.41, 1);
+    for (std::size_t i = 0; i < other.coords.size(); i += 3)
+      other.coords[i] += 0.05, other.coords[i + 1] += 0.11;
+    append(m, other);
+    EXPECT_NE(error_of(m).find("self-intersection: they cross"), std::string::npos) << error_of(m);
+  }
+  {  // [0,1]^3 and [1,2]x[1,2]x[0,1] share the edge x = y = 1: four faces on it
+    Mesh3 m = box_surface(0, 1, 1);
+    const Id base = m.num_verts();
+    Mesh3 other = box_surface(1, 2, 1);
+    for (std::size_t i = 2; i < other.coords.size(); i += 3) other.coords[i] -= 1;
+    append(m, other);
+    for (Id v = base; v < m.num_verts(); ++v)
+      for (Id w = 0; w < base; ++w)
+        if (m.point(v) == m.point(w))
+          for (Id& x : m.facet2vert)
+            if (x == v) x = w;
+    EXPECT_NE(error_of(m).find("not manifold: edge "), std::string::npos) << error_of(m);
   }
   {  // a cavity outside the outer boundary
     Mesh3 m = box_surface(0, 1, 1);

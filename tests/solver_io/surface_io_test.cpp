@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -111,6 +112,20 @@ TEST_F(SurfaceIoTest, StlAsciiAndBinaryReadTheSameMergedSurface) {
   EXPECT_EQ(b.facet_marker, (std::vector<int>{1, 1, 1, 1}));
   // The given orientation is kept (check_closed_surface decides it).
   EXPECT_EQ(a.point(a.facet(0)[1])[1], 1.0);
+  // CRLF line ends, upper-case keywords, '+' signs, -0 (merged with 0) and an upper-case
+  // extension read the same surface.
+  std::string crlf;
+  for (char c : ascii_tet()) {
+    if (c == '\n') crlf += '\r';
+    crlf += char(std::toupper(static_cast<unsigned char>(c)));
+  }
+  for (std::size_t at = 0; (at = crlf.find(" 0.000000", at)) != std::string::npos; at += 2)
+    crlf.replace(at, 9, " -0.000000");
+  for (std::size_t at = 0; (at = crlf.find(" 1.000000", at)) != std::string::npos; at += 2)
+    crlf.replace(at, 9, " +1.000000");
+  const Mesh3 c = read_surface_mesh(write("TET.STL", crlf));
+  EXPECT_EQ(c.num_verts(), 4u);
+  EXPECT_EQ(faces_of(c), faces_of(a));
 }
 
 TEST_F(SurfaceIoTest, BadStlIsNamed) {

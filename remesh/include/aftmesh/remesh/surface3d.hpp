@@ -37,8 +37,10 @@ struct ClosedSurface {
 };
 
 struct SurfaceCheckReport {
-  std::size_t flipped_faces = 0;   // faces turned to agree with their shell
-  std::size_t flipped_shells = 0;  // whole shells turned to face the domain
+  // Against the input: a shell given the wrong way round as a whole counts as one turned shell
+  // (not as its faces); otherwise each face that disagreed with its neighbours counts.
+  std::size_t flipped_faces = 0;
+  std::size_t flipped_shells = 0;
   std::vector<std::string> warnings;
 };
 
