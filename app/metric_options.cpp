@@ -63,6 +63,17 @@ double diameter(const SimplexMesh<Dim>& mesh) {
 }
 
 template <int Dim>
+SizeBounds size_bounds(const MetricCliOptions& o, const SimplexMesh<Dim>& mesh) {
+  const double d = diameter(mesh);
+  const SizeBounds b{o.h_min > 0 ? o.h_min : d * 1e-7, o.h_max > 0 ? o.h_max : d};
+  if (b.h_min > b.h_max)
+    throw InputError(
+        "--hmin", "",
+        "h_min " + std::to_string(b.h_min) + " is above h_max " + std::to_string(b.h_max));
+  return b;
+}
+
+template <int Dim>
 SolutionMetricOptions solution_metric_options(const MetricCliOptions& o,
                                               const SimplexMesh<Dim>& mesh) {
   if (o.complexity <= 0 && o.error <= 0)
@@ -73,14 +84,10 @@ SolutionMetricOptions solution_metric_options(const MetricCliOptions& o,
   s.lp.p = parse_norm(o.norm);
   s.lp.complexity = o.complexity;
   s.lp.error = o.error;
-  const double d = diameter(mesh);
-  s.lp.h_max = o.h_max > 0 ? o.h_max : d;
-  s.lp.h_min = o.h_min > 0 ? o.h_min : d * 1e-7;
+  const SizeBounds b = size_bounds(o, mesh);
+  s.lp.h_min = b.h_min;
+  s.lp.h_max = b.h_max;
   s.lp.max_aspect = o.max_aspect;
-  if (s.lp.h_min > s.lp.h_max)
-    throw InputError(
-        "--hmin", "",
-        "h_min " + std::to_string(s.lp.h_min) + " is above h_max " + std::to_string(s.lp.h_max));
   if (o.gradation > 0) s.gradation = o.gradation;
   s.smooth = o.smooth;
   return s;
@@ -131,6 +138,8 @@ void print_metric_report(const MetricCliOptions& o, const SolutionMetricOptions&
   std::printf("\n");
 }
 
+template SizeBounds size_bounds<2>(const MetricCliOptions&, const SimplexMesh<2>&);
+template SizeBounds size_bounds<3>(const MetricCliOptions&, const SimplexMesh<3>&);
 template double diameter<2>(const SimplexMesh<2>&);
 template double diameter<3>(const SimplexMesh<3>&);
 template SolutionMetricOptions solution_metric_options<2>(const MetricCliOptions&,

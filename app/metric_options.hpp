@@ -41,6 +41,14 @@ void print_metric_report(const MetricCliOptions& o, const SolutionMetricOptions&
 CLI::Option* add_transfer_option(CLI::App* cmd, std::string& transfer);
 TransferMode transfer_mode(const std::string& transfer);
 
+// --hmin and --hmax, or their defaults: 1e-7 and 1 times the mesh's diameter. InputError when
+// h_min is above h_max.
+struct SizeBounds {
+  double h_min, h_max;
+};
+template <int Dim>
+SizeBounds size_bounds(const MetricCliOptions& o, const SimplexMesh<Dim>& mesh);
+
 // The diameter of the mesh's bounding box.
 template <int Dim>
 double diameter(const SimplexMesh<Dim>& mesh);

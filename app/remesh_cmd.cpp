@@ -87,11 +87,7 @@ std::vector<Matrix<Dim>> metric_of(const SimplexMesh<Dim>& m, const std::string&
 template <int Dim>
 void bound_file_metric(std::vector<Matrix<Dim>>& metric, const MetricCliOptions& o,
                        const SimplexMesh<Dim>& mesh, const std::string& path) {
-  const double d = diameter(mesh);
-  const double h_max = o.h_max > 0 ? o.h_max : d, h_min = o.h_min > 0 ? o.h_min : d * 1e-7;
-  if (h_min > h_max)
-    throw InputError("--hmin", "",
-                     "h_min " + std::to_string(h_min) + " is above h_max " + std::to_string(h_max));
+  const auto [h_min, h_max] = size_bounds(o, mesh);
   const MetricBoundsReport r = bound_metrics(metric, h_min, h_max, o.max_aspect);
   const std::string of = " of " + std::to_string(metric.size()) + " vertices";
   if (r.below_h_min)

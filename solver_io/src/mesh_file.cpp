@@ -8,12 +8,12 @@
 #include <aftmesh/solver_io/vtu.hpp>
 #include <aftmesh/solver_io/xdmf.hpp>
 
-#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "hdf5_file.hpp"
+#include "medit_tokens.hpp"  // detail::lower
 
 namespace aftmesh {
 namespace {
@@ -69,8 +69,7 @@ AnyMesh read_mesh(const std::string& path) {
 }
 
 Mesh3 read_surface_mesh(const std::string& path) {
-  std::string ext = extension(path);  // CAD tools write PART.STL
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = detail::lower(extension(path));  // CAD tools write PART.STL
   if (ext == ".stl") return read_stl(path);
   if (ext == ".msh") return read_gmsh_surface(path);
   if (ext == ".mesh") return read_medit_surface(path);

@@ -12,8 +12,12 @@
 #include <sstream>
 #include <string_view>
 
+#include "medit_tokens.hpp"  // detail::lower
+
 namespace aftmesh {
 namespace {
+
+using detail::lower;
 
 // The merged vertices: each distinct point once, in order of first appearance.
 class Vertices {
@@ -30,12 +34,6 @@ class Vertices {
   Mesh3& mesh_;
   std::map<std::array<double, 3>, Id> ids_;
 };
-
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
 
 class AsciiReader {
  public:
