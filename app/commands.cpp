@@ -9,6 +9,7 @@
 #include <aftmesh/solver_io/mesh_file.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -22,6 +23,7 @@
 
 #include "histogram.hpp"
 #include "json_output.hpp"
+#include "mesh3d.hpp"
 #include "plot.hpp"
 #include "progress.hpp"
 
@@ -104,19 +106,30 @@ void add_mesh_command(CLI::App& app, Run& run) {
     bool timings = false;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("mesh", "Mesh a 2D domain with the advancing front (17.3.11)");
-  cmd->add_option("DOMAIN", o->domain, "Domain file (.json, docs/domain.md)")->required();
+  CLI::App* cmd = app.add_subcommand(
+      "mesh", "Mesh a 2D domain (17.3.11) or the inside of a closed surface (17.3.14)");
+  cmd->add_option("DOMAIN", o->domain,
+                  "2D domain file (.json, docs/domain.md), or a closed surface triangulation "
+                  "(.stl, .msh, .mesh) to fill with tetrahedra")
+      ->required();
   cmd->add_option("-o,--output", o->output, "Mesh to write (.mesh, .msh, .vtu, .h5, .xdmf, .cgns)")
       ->required();
-  cmd->add_option("--size", o->size, "Override the spacing with a uniform isotropic size H")
+  cmd->add_option("--size", o->size,
+                  "Override the spacing with a uniform isotropic size H (surfaces: without it "
+                  "the sizes grow inward from the boundary triangles')")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--max-elements", o->max_elements,
-                  "Refuse a size field that asks for more triangles than this (default 5e7)")
+                  "Refuse a size field that asks for more elements than this (default 5e7)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--timings", o->timings,
                 "Print the time of each stage and the generator's counts on stdout");
   cmd->callback([o, &run] {
     run = [o] {
+      std::string extension = std::filesystem::path(o->domain).extension().string();
+      std::transform(extension.begin(), extension.end(), extension.begin(),
+                     [](unsigned char c) { return char(std::tolower(c)); });
+      if (extension != ".json")
+        return mesh_surface({o->domain, o->output, o->size, o->max_elements, o->timings});
       using Clock = std::chrono::steady_clock;
       struct Lap {
         std::string stage;

@@ -1,0 +1,119 @@
+// aftmesh mesh SURFACE.stl|.msh|.mesh: tetrahedra from a closed boundary triangulation (#8).
+#include "mesh3d.hpp"
+
+#include <aftmesh/core/error.hpp>
+#include <aftmesh/core/validation.hpp>
+#include <aftmesh/remesh/aft3d.hpp>
+#include <aftmesh/remesh/surface3d.hpp>
+#include <aftmesh/solver_io/mesh_file.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "progress.hpp"
+
+namespace aftmesh::cli {
+
+int mesh_surface(const MeshSurfaceOptions& o) {
+  using Clock = std::chrono::steady_clock;
+  struct Lap {
+    std::string stage;
+    double wall, cpu;
+  };
+  std::vector<Lap> times;
+  Clock::time_point start = Clock::now();
+  std::clock_t cpu_start = std::clock();
+  auto lap = [&](const char* stage) {
+    const Clock::time_point now = Clock::now();
+    const std::clock_t cpu_now = std::clock();
+    times.push_back({stage, std::chrono::duration<double>(now - start).count(),
+                     double(cpu_now - cpu_start) / CLOCKS_PER_SEC});
+    start = now;
+    cpu_start = cpu_now;
+  };
+  ClosedSurface surface;
+  {
+    Progress progress("reading " + o.surface);
+    const Mesh3 input = read_surface_mesh(o.surface);
+    SurfaceCheckReport report;
+    surface = check_closed_surface(input, o.surface, &report);
+    for (const std::string& w : report.warnings)
+      std::fprintf(stderr, "aftmesh: warning: %s: %s\n", o.surface.c_str(), w.c_str());
+  }
+  lap("reading and checking the surface");
+  std::shared_ptr<const SizeField<3>> field;
+  if (o.size > 0) {
+    field = std::make_shared<ConstantSizeField<3>>(MeshParameters<3>::isotropic(o.size));
+  } else {
+    field = boundary_size_field(surface);
+  }
+  // The predicted count: the volume over that of the regular tetrahedron of the spacing at the
+  // surface's vertices (an estimate; the generator stops at 4 times the limit).
+  {
+    double density = 0;
+    const std::size_t n = surface.coords.size() / 3;
+    const std::size_t stride = std::max<std::size_t>(1, n / 4096);
+    std::size_t samples = 0;
+    for (std::size_t i = 0; i < n; i += stride, ++samples) {
+      const Vector<3> x(surface.coords[3 * i], surface.coords[3 * i + 1],
+                        surface.coords[3 * i + 2]);
+      density += std::abs(field->transformation(x).determinant());
+    }
+    const double predicted = surface.volume * density / double(std::max<std::size_t>(samples, 1)) /
+                             (1 / (6 * std::sqrt(2.0)));
+    if (predicted > o.max_elements)
+      throw InputError(o.surface, "",
+                       "the spacing asks for about " + std::to_string(std::llround(predicted)) +
+                           " tetrahedra, more than --max-elements " +
+                           std::to_string(std::llround(o.max_elements)));
+  }
+  Aft3Result result;
+  {
+    Progress progress("generating tetrahedra");
+    Aft3Options aft;
+    aft.max_tetrahedra = std::size_t(std::min(4 * o.max_elements, 4e18));
+    result = advance_front_3d(Front3::from(surface), *field, aft);
+  }
+  lap("advancing front (17.3.14)");
+  if (result.status != Aft3Result::Status::done) throw WorkError(o.surface + ": " + result.message);
+  CheckOptions check_options;
+  check_options.expected_measure = surface.volume;
+  check_options.measure_tolerance = 1e-12;
+  const MeshCheck check = check_mesh(result.mesh, check_options);
+  if (!check.ok())
+    throw WorkError(o.surface + ": the generated mesh is invalid: " + check.problems.front());
+  lap("validity check");
+  {
+    Progress progress("writing " + o.output);
+    write_mesh(o.output, result.mesh);
+  }
+  lap("writing");
+  std::printf("%s: %u vertices, %u tetrahedra, %u boundary faces -> %s\n", o.surface.c_str(),
+              result.mesh.num_verts(), result.mesh.num_cells(), result.mesh.num_facets(),
+              o.output.c_str());
+  if (o.timings) {
+    Lap total{"total", 0, 0};
+    std::printf("  %-34s %9s %9s\n", "stage", "wall (s)", "cpu (s)");
+    for (const Lap& t : times) {
+      std::printf("  %-34s %9.3f %9.3f\n", t.stage.c_str(), t.wall, t.cpu);
+      total.wall += t.wall;
+      total.cpu += t.cpu;
+    }
+    std::printf("  %-34s %9.3f %9.3f (%.2f us per tetrahedron, wall)\n", "total", total.wall,
+                total.cpu, 1e6 * total.wall / std::max<double>(result.mesh.num_cells(), 1));
+    const Aft3Stats& st = result.stats;
+    std::printf(
+        "  front steps %zu, retries %zu, recoveries %zu, re-frontings %zu (%zu tetrahedra "
+        "removed); existing nodes chosen %zu, new points %zu\n",
+        st.steps, st.retries, st.recoveries, st.refronts, st.removed, st.existing_node_chosen,
+        st.new_node_chosen);
+  }
+  return 0;
+}
+
+}  // namespace aftmesh::cli

@@ -1,0 +1,17 @@
+#pragma once
+// aftmesh mesh on a closed boundary triangulation (#8): read and check the surface, make the
+// tetrahedra, check and write them.
+#include <string>
+
+namespace aftmesh::cli {
+
+struct MeshSurfaceOptions {
+  std::string surface, output;
+  double size = 0;  // 0: sizes grow inward from the boundary triangles' (boundary_size_field)
+  double max_elements = 5e7;
+  bool timings = false;
+};
+
+int mesh_surface(const MeshSurfaceOptions& options);
+
+}  // namespace aftmesh::cli

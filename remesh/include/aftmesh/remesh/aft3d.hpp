@@ -1,0 +1,75 @@
+#pragma once
+// The 3D advancing front generator (17.3.14): tetrahedra and points created together from a
+// closed front of triangular faces, each face with the region to mesh on its positive side
+// (the normal (b - a) x (c - a) points into it, as every boundary facet in aftmesh), sizes and
+// stretching from a size field through the transformation T.
+//
+// The input front may be any closed set of faces (a checked boundary surface, surface3d.hpp,
+// or the frozen interface of a sub-domain), so the same generator meshes sub-domains (#12).
+#include <aftmesh/core/mesh.hpp>
+#include <aftmesh/metric/size_field.hpp>
+
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace aftmesh {
+
+struct ClosedSurface;
+
+struct Front3 {
+  std::vector<Vector<3>> points;         // the front's nodes
+  std::vector<std::array<Id, 3>> faces;  // the region to mesh on the positive side of each
+  std::vector<int> markers;              // one per face, carried to the boundary facets
+
+  // The faces of a checked surface (check_closed_surface), with its vertices and markers.
+  static Front3 from(const ClosedSurface& surface);
+};
+
+struct Aft3Options {
+  // A face with no consistent candidate is retried later; after this many tries the wider
+  // recovery search runs, and if that fails too the face waits for the re-fronting below.
+  int max_attempts = 6;
+  // Re-fronting rounds (remove the tetrahedra around the faces left over and advance again)
+  // before the run is declared stalled.
+  int max_refronts = 40;
+  // Stop (stalled) past this many tetrahedra: a guard against a runaway size field.
+  std::size_t max_tetrahedra = 500'000'000;
+};
+
+struct Aft3Stats {
+  std::size_t steps = 0, retries = 0, recoveries = 0, refronts = 0, removed = 0;
+  std::size_t existing_node_chosen = 0, new_node_chosen = 0;
+};
+
+struct Aft3Result {
+  enum class Status { done, stalled };
+  Status status = Status::done;
+  Mesh3 mesh;  // tetrahedra made so far; boundary facets = the input faces
+  // The neighbours of the tetrahedra as cell_neighbours (core/topology.hpp) gives them: the
+  // tetrahedron across the face opposite vertex i of tetrahedron c is neighbours[4 c + i]
+  // (no_id on the boundary).
+  std::vector<Id> neighbours;
+  std::string message;  // where and why, when stalled
+  Aft3Stats stats;
+};
+
+Aft3Result advance_front_3d(const Front3& front, const SizeField<3>& field,
+                            const Aft3Options& options = {});
+
+}  // namespace aftmesh
+
+namespace aftmesh {
+
+// The spacing of `aftmesh mesh SURFACE` without --size (#8 point 6): sizes that grow smoothly
+// inward from the boundary triangles' sizes, h(x) = min over the surface's vertices v of
+// h_v + growth |x - x_v|, h_v the mean length of the edges at v. Evaluated on a lattice over
+// the surface's box (Dijkstra over the lattice's 26 neighbours, seeded at the vertices) and
+// interpolated trilinearly: h varies by at most `growth` per unit length, so a lattice cell
+// of c costs at most about growth c of accuracy.
+std::shared_ptr<const SizeField<3>> boundary_size_field(const ClosedSurface& surface,
+                                                        double growth = 0.2);
+
+}  // namespace aftmesh

@@ -1,0 +1,740 @@
+// The 3D advancing front generator, following the steps of 17.3.14 (numbered as in
+// ../shared/seed/NOTES.md). Departures from the chapter, each on purpose:
+//  - Step 3: the chapter places P1 so that the mean of |P1A|, |P1B|, |P1C| is 1, "modified as
+//    in 17.3 for faces far from unit size". Here the mean is delta = 1 clamped to
+//    [0.7 L, 1.5 L], L the face's mean side in normalized space: eq. 17.3's lower factor 0.55
+//    would ask for sides shorter than the circumradius of a large face (L / sqrt 3), where no
+//    point on the normal exists.
+//  - Relevant points (step 2): the chapter searches a sphere of 3 times the face's largest
+//    dimension around M; here the ball, in normalized space, that holds every node the later
+//    steps look at (the candidates around P1 and the nodes that crowd a new point), mapped
+//    back by T^-1 and searched through its bounding box: smaller when T is isotropic, larger
+//    when a stretched T needs it.
+//  - Step 4(a): front nodes within 0.7 delta1 of P1 (as the 2D generator, aft2d.cpp, for the
+//    same reason: nodes of the neighbouring layer lie about delta1 from P1), and no sliver
+//    (mean ratio below 0.15 in normalized space) unless the recovery search has nothing else.
+//  - Step 4(b): P1 .. P3 at heights 1, 0.8 and 0.6 of P1's; P4 and P5 lower are left out, as in
+//    2D: they make flat tetrahedra that feed cascades of ever smaller ones.
+//  - Step 5: besides the chapter's two tests (no new side crosses a front face, no front side
+//    crosses a new face) the tetrahedron must hold no front node, and a new point must keep
+//    0.5 (normalized) from the front's nodes and faces: with crossing tests only, a front face
+//    wholly inside the new tetrahedron would be missed, and points close to the front leave
+//    slivers behind.
+//  - Recovery (the chapter leaves it open; #8 point 3): a face without a consistent candidate is
+//    delayed and retried; after Aft3Options::max_attempts a wider search runs (every relevant
+//    node on the positive side, the best-shaped tetrahedron first; more heights for new
+//    points). Faces that still fail wait until the front has no other face; then the
+//    tetrahedra around them are removed, their faces re-enter the front, and the front
+//    advances again from there ("re-fronting"), over a ball that grows with each round.
+#include <aftmesh/core/adt.hpp>
+#include <aftmesh/core/bucket_grid.hpp>
+#include <aftmesh/core/predicates.hpp>
+#include <aftmesh/core/simplex.hpp>
+#include <aftmesh/remesh/aft3d.hpp>
+#include <aftmesh/remesh/quality.hpp>
+#include <aftmesh/remesh/surface3d.hpp>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <sstream>
+#include <type_traits>
+#include <unordered_map>
+
+namespace aftmesh {
+
+Front3 Front3::from(const ClosedSurface& surface) {
+  Front3 f;
+  f.points.reserve(surface.coords.size() / 3);
+  for (std::size_t i = 0; i + 2 < surface.coords.size(); i += 3)
+    f.points.emplace_back(surface.coords[i], surface.coords[i + 1], surface.coords[i + 2]);
+  f.faces = surface.faces;
+  f.markers = surface.markers;
+  return f;
+}
+
+namespace {
+
+using Vec = Vector<3>;
+using Box = std::array<double, 3>;
+
+// Step 4(a): front nodes within node_radius * delta1 of P1 are candidates (see above).
+constexpr double node_radius = 0.7;
+// Below this mean ratio (normalized space) a tetrahedron on an existing node is a sliver.
+constexpr double sliver = 0.15;
+
+// Step 3 (see the departure above): the mean distance of P1 from the face's vertices.
+double ideal_distance(double mean_side) {
+  return std::clamp(1.0, 0.7 * mean_side, 1.5 * mean_side);
+}
+
+// The closest point to p on triangle (a, b, c) (Ericson, Real-Time Collision Detection, 5.1.5).
+Vec closest_on_triangle(const Vec& p, const Vec& a, const Vec& b, const Vec& c) {
+  const Vec ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Vec cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denom = 1 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+std::uint64_t edge_key(Id a, Id b) {
+  if (a > b) std::swap(a, b);
+  return (std::uint64_t(a) << 32) | b;
+}
+
+// The heap of faces, smallest first (step 1); equal keys in the order they were queued.
+struct Entry {
+  double key;
+  Id face;
+  std::uint32_t stamp;
+  bool operator>(const Entry& o) const { return key > o.key || (key == o.key && stamp > o.stamp); }
+};
+
+template <class Index>
+class Generator {
+ public:
+  Generator(const Front3& front, const SizeField<3>& field, const Aft3Options& options)
+      : field_(field),
+        options_(options),
+        nodes_(make_index<NodeIndex>(front)),
+        face_index_(make_index<Index>(front)),
+        edge_index_(make_index<Index>(front)) {
+    for (const Vec& p : front.points) add_vertex(p);
+    first_interior_ = mesh_.num_verts();
+    for (std::size_t i = 0; i < front.faces.size(); ++i) {
+      mesh_.add_facet(front.faces[i], front.markers.empty() ? 0 : front.markers[i]);
+      add_face(front.faces[i], no_id);
+    }
+  }
+
+  Aft3Result run() {
+    Aft3Result result;
+    for (;;) {
+      while (!heap_.empty()) {
+        const Entry top = heap_.top();
+        heap_.pop();
+        const Id f = top.face;
+        if (!faces_[f].alive || top.stamp != faces_[f].stamp) continue;  // stale entry
+        ++stats_.steps;
+        if (live_cells_ >= options_.max_tetrahedra) {
+          stall(result, f,
+                "the tetrahedron limit (" + std::to_string(options_.max_tetrahedra) +
+                    ") was reached");
+          return result;
+        }
+        if (step(f, 0)) continue;
+        Face& face = faces_[f];
+        if (++face.attempts < options_.max_attempts) {
+          ++stats_.retries;
+          face.key *= 1 + 4 * face.attempts;  // delay: later faces may free it
+          face.stamp = ++queued_;
+          heap_.push({face.key, f, face.stamp});
+          continue;
+        }
+        ++stats_.recoveries;
+        if (step(f, 2.0)) continue;  // the wider search
+        given_up_.push_back(f);      // waits for the re-fronting
+      }
+      std::vector<Id> left;
+      for (Id f : given_up_)
+        if (faces_[f].alive) left.push_back(f);
+      given_up_.clear();
+      if (left.empty()) break;
+      if (stats_.refronts >= std::size_t(options_.max_refronts)) {
+        stall(result, left.front(), "no consistent tetrahedron on this face");
+        return result;
+      }
+      ++stats_.refronts;
+      refront(left, 1.0 + 0.5 * double(stats_.refronts));
+    }
+    finish(result);
+    return result;
+  }
+
+ private:
+  struct Face {
+    std::array<Id, 3> v;
+    std::array<Id, 3> next;  // the next front face in the list of v[k]
+    double key;
+    Id behind = no_id;  // 4 c + i: the face is face i of tetrahedron c (no_id: the boundary)
+    int attempts = 0;
+    bool alive = true;
+    std::uint32_t stamp = 0;
+  };
+  struct Edge {
+    Id a, b;
+    int faces = 0;  // front faces that have it
+  };
+
+  // The buckets of the front's search grids: the initial front's mean side (as aft2d.cpp).
+  template <class I>
+  static I make_index(const Front3& f) {
+    Box lo{0, 0, 0}, hi{1, 1, 1};
+    if (!f.points.empty()) {
+      for (int k = 0; k < 3; ++k) lo[k] = hi[k] = f.points[0][k];
+      for (const Vec& p : f.points)
+        for (int k = 0; k < 3; ++k) {
+          lo[k] = std::min(lo[k], p[k]);
+          hi[k] = std::max(hi[k], p[k]);
+        }
+    }
+    if constexpr (std::is_same_v<I, BoxTree<3>>) {
+      return I(lo, hi);
+    } else {
+      double sum = 0;
+      for (const auto& t : f.faces) sum += (f.points[t[1]] - f.points[t[0]]).norm();
+      const double h = f.faces.empty() ? 1.0 : sum / double(f.faces.size());
+      return I(lo, hi, 1.5 * h);
+    }
+  }
+
+  // A new point under test is not a vertex yet: it is read as vertex probe_id.
+  static constexpr Id probe_id = no_id - 1;
+  Vec point(Id v) const { return v == probe_id ? probe_point_ : Vec(mesh_.point(v)); }
+  static Box box(const Vec& p) { return {p.x(), p.y(), p.z()}; }
+
+  Id add_vertex(const Vec& p) {
+    const Id v = mesh_.add_vertex(p);
+    first_face_.push_back(no_id);
+    degree_.push_back(0);
+    return v;
+  }
+
+  // The front face with vertices {x, y, z} in any order, or no_id.
+  Id find_face(Id x, Id y, Id z) const {
+    for (Id f = first_face_[x]; f != no_id;) {
+      const Face& face = faces_[f];
+      const int k = face.v[0] == x ? 0 : face.v[1] == x ? 1 : 2;
+      const Id p = face.v[(k + 1) % 3], q = face.v[(k + 2) % 3];
+      if ((p == y && q == z) || (p == z && q == y)) return f;
+      f = face.next[k];
+    }
+    return no_id;
+  }
+  // Is x -> y -> z the cyclic order of face f?
+  bool same_orientation(Id f, Id x, Id y) const {
+    const Face& face = faces_[f];
+    for (int k = 0; k < 3; ++k)
+      if (face.v[k] == x) return face.v[(k + 1) % 3] == y;
+    return false;
+  }
+
+  // The physical size of a face: its shortest height (step 1).
+  double face_key(const std::array<Id, 3>& v) const {
+    const Vec a = point(v[0]), b = point(v[1]), c = point(v[2]);
+    const double twice_area = (b - a).cross(c - a).norm();
+    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    return twice_area / longest;
+  }
+
+  void add_face(const std::array<Id, 3>& v, Id behind) {
+    Id f;
+    if (free_faces_.empty()) {
+      f = static_cast<Id>(faces_.size());
+      faces_.emplace_back();
+    } else {
+      f = free_faces_.back();
+      free_faces_.pop_back();
+    }
+    Face& face = faces_[f];
+    face.v = v;
+    face.behind = behind;
+    face.attempts = 0;
+    face.alive = true;
+    face.key = face_key(v);
+    face.stamp = ++queued_;
+    Box lo = box(point(v[0])), hi = lo;
+    for (int k = 0; k < 3; ++k) {
+      face.next[k] = first_face_[v[k]];
+      first_face_[v[k]] = f;
+      const Vec p = point(v[k]);
+      for (int i = 0; i < 3; ++i) {
+        lo[i] = std::min(lo[i], p[i]);
+        hi[i] = std::max(hi[i], p[i]);
+      }
+      if (degree_[v[k]]++ == 0) nodes_.insert(v[k], box(p), box(p));
+      add_edge(v[k], v[(k + 1) % 3]);
+    }
+    face_index_.insert(f, lo, hi);
+    heap_.push({face.key, f, face.stamp});
+  }
+
+  void remove_face(Id f) {
+    Face& face = faces_[f];
+    face.alive = false;
+    for (int k = 0; k < 3; ++k) {
+      const Id v = face.v[k];
+      for (Id* link = &first_face_[v]; *link != no_id;) {
+        Face& g = faces_[*link];
+        const int j = g.v[0] == v ? 0 : g.v[1] == v ? 1 : 2;
+        if (*link == f) {
+          *link = g.next[j];
+          break;
+        }
+        link = &g.next[j];
+      }
+      if (--degree_[v] == 0) nodes_.erase(v);
+      remove_edge(v, face.v[(k + 1) % 3]);
+    }
+    face_index_.erase(f);
+    free_faces_.push_back(f);
+  }
+
+  void add_edge(Id a, Id b) {
+    auto [it, fresh] = edge_of_.try_emplace(edge_key(a, b), no_id);
+    if (fresh) {
+      Id e;
+      if (free_edges_.empty()) {
+        e = static_cast<Id>(edges_.size());
+        edges_.emplace_back();
+      } else {
+        e = free_edges_.back();
+        free_edges_.pop_back();
+      }
+      it->second = e;
+      edges_[e] = {a, b, 0};
+      const Vec pa = point(a), pb = point(b);
+      edge_index_.insert(e, box(pa.cwiseMin(pb)), box(pa.cwiseMax(pb)));
+    }
+    ++edges_[it->second].faces;
+  }
+  void remove_edge(Id a, Id b) {
+    const auto it = edge_of_.find(edge_key(a, b));
+    const Id e = it->second;
+    if (--edges_[e].faces > 0) return;
+    edge_index_.erase(e);
+    free_edges_.push_back(e);
+    edge_of_.erase(it);
+  }
+  bool is_front_edge(Id a, Id b) const { return edge_of_.count(edge_key(a, b)) != 0; }
+
+  // Step 7: store the tetrahedron (a, b, c, d) on face f and update the front (Figure 17.4 in
+  // 3D): a face used twice leaves the front, new faces enter it. Neighbours are recorded on
+  // the way, as in aft2d.cpp.
+  void accept(Id f, Id d) {
+    const auto [a, b, c] = faces_[f].v;
+    const Id t = mesh_.add_cell({a, b, c, d});
+    ++live_cells_;
+    alive_cell_.push_back(true);
+    neighbours_.resize(4 * std::size_t(t + 1), no_id);
+    auto join = [&](Id behind, int local) {
+      if (behind == no_id) return;
+      neighbours_[4 * std::size_t(t) + local] = behind / 4;
+      neighbours_[behind] = t;
+    };
+    join(faces_[f].behind, 3);  // ABC is face 3 of (A, B, C, D)
+    remove_face(f);
+    // Face i of (A, B, C, D) reversed (simplex.hpp): the new front faces, the tetrahedron on
+    // their negative side.
+    for (int i = 0; i < 3; ++i) {
+      const auto& local = SimplexNumbering<3>::facet[i];
+      const std::array<Id, 4> tv{a, b, c, d};
+      const std::array<Id, 3> v{tv[local[0]], tv[local[2]], tv[local[1]]};
+      const Id twin = find_face(v[0], v[1], v[2]);
+      if (twin != no_id) {
+        join(faces_[twin].behind, i);
+        remove_face(twin);
+      } else {
+        add_face(v, 4 * t + Id(i));
+      }
+    }
+  }
+
+  // Does the segment u-v meet triangle (x, y, z) anywhere but at the vertices they share?
+  bool segment_conflict(Id u, Id v, Id x, Id y, Id z) const {
+    const int shared = (u == x || u == y || u == z) + (v == x || v == y || v == z);
+    if (shared == 2) return false;  // an edge of the triangle
+    const Vec pu = point(u), pv = point(v), px = point(x), py = point(y), pz = point(z);
+    if (shared == 0) {
+      for (int k = 0; k < 3; ++k)  // disjoint boxes first, as in aft2d.cpp
+        if (std::max(pu[k], pv[k]) < std::min({px[k], py[k], pz[k]}) ||
+            std::min(pu[k], pv[k]) > std::max({px[k], py[k], pz[k]}))
+          return false;
+      return predicates::segment_triangle_3d(pu.data(), pv.data(), px.data(), py.data(),
+                                             pz.data()) != predicates::Contact::none;
+    }
+    // One shared vertex s: the segment meets the triangle beyond s only when its other end o
+    // lies in the triangle's plane, inside the closed angle of the triangle at s.
+    const bool u_shared = u == x || u == y || u == z;
+    const Id s = u_shared ? u : v;
+    const Vec po = u_shared ? pv : pu;
+    const Vec ps = point(s);
+    Vec p, q;  // the triangle's other two vertices
+    if (s == x)
+      p = py, q = pz;
+    else if (s == y)
+      p = pz, q = px;
+    else
+      p = px, q = py;
+    if (predicates::orient3d(ps.data(), p.data(), q.data(), po.data()) != 0) return false;
+    // A point off the plane: the planes through s-p and s-q and it cut the triangle's plane
+    // along those lines, exactly (every point involved is exact).
+    const Vec n = (p - ps).cross(q - ps);
+    const Vec lift = ps + n / n.norm() * (p - ps).norm();
+    using predicates::orient3d;
+    using predicates::sign;
+    const bool beside_sp = sign(orient3d(ps.data(), p.data(), lift.data(), po.data())) *
+                               sign(orient3d(ps.data(), p.data(), lift.data(), q.data())) >=
+                           0;
+    const bool beside_sq = sign(orient3d(ps.data(), q.data(), lift.data(), po.data())) *
+                               sign(orient3d(ps.data(), q.data(), lift.data(), p.data())) >=
+                           0;
+    return beside_sp && beside_sq;
+  }
+
+  // Step 5: the tetrahedron (a, b, c, d) on face f is consistent with the front.
+  bool consistent(Id f, const Vec& pd, Id d) const {
+    const auto [a, b, c] = faces_[f].v;
+    const Vec pa = point(a), pb = point(b), pc = point(c);
+    if (predicates::orient3d(pa.data(), pb.data(), pc.data(), pd.data()) <= 0) return false;
+    // The new sides (those not on the front already) and the new faces (those that do not
+    // close a front face; one that would close a face of the same orientation would put the
+    // tetrahedron behind it).
+    std::array<Id, 3> new_sides;
+    int sides = 0;
+    for (Id v : {a, b, c})
+      if (d == no_id || !is_front_edge(v, d)) new_sides[sides++] = v;
+    std::array<std::array<Id, 2>, 3> new_faces;  // with d
+    int faces = 0;
+    for (const auto& [x, y] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
+      const Id twin = d == no_id ? no_id : find_face(x, y, d);
+      if (twin == no_id) {
+        new_faces[faces++] = {x, y};
+      } else if (same_orientation(twin, x, y)) {
+        return false;
+      }
+    }
+    const Id dd = d == no_id ? probe_id : d;
+    probe_point_ = pd;
+    Box lo = box(pa.cwiseMin(pb).cwiseMin(pc).cwiseMin(pd));
+    Box hi = box(pa.cwiseMax(pb).cwiseMax(pc).cwiseMax(pd));
+    bool clear = true;
+    face_index_.overlapping(lo, hi, [&](Id g) {
+      if (!clear || g == f) return;
+      const auto& w = faces_[g].v;
+      for (int i = 0; i < sides && clear; ++i)
+        clear = !segment_conflict(new_sides[i], dd, w[0], w[1], w[2]);
+    });
+    if (!clear) return false;
+    edge_index_.overlapping(lo, hi, [&](Id e) {
+      if (!clear) return;
+      for (int i = 0; i < faces && clear; ++i)
+        clear = !segment_conflict(edges_[e].a, edges_[e].b, new_faces[i][0], new_faces[i][1], dd);
+    });
+    if (!clear) return false;
+    // No front node inside the tetrahedron or on its boundary (other than its own vertices).
+    nodes_.overlapping(lo, hi, [&](Id v) {
+      if (!clear || v == a || v == b || v == c || v == d) return;
+      clear = predicates::point_in_tetrahedron(point(v).data(), pa.data(), pb.data(), pc.data(),
+                                               pd.data()) == predicates::Location::outside;
+    });
+    return clear;
+  }
+
+  // The half-widths of the physical box that holds the normalized ball of radius r.
+  static Vec ball_box(const Matrix<3>& t_inv, double r) {
+    return r * Vec(t_inv.row(0).norm(), t_inv.row(1).norm(), t_inv.row(2).norm());
+  }
+
+  // Does a front face other than f come within `spacing` (normalized, around m) of pc?
+  bool near_front(Id f, const Vec& pc, const Vec& m, const Matrix<3>& t, const Matrix<3>& t_inv,
+                  double spacing) const {
+    const Vec c = t * (pc - m);
+    const Vec reach = ball_box(t_inv, spacing);
+    bool near = false;
+    face_index_.overlapping(box(pc - reach), box(pc + reach), [&](Id g) {
+      if (near || g == f) return;
+      const auto& w = faces_[g].v;
+      const Vec x = t * (point(w[0]) - m), y = t * (point(w[1]) - m), z = t * (point(w[2]) - m);
+      near = (closest_on_triangle(c, x, y, z) - c).norm() < spacing;
+    });
+    return near;
+  }
+
+  struct Candidate {
+    double order;
+    Id node;  // no_id: a new point
+    Vec normalized;
+  };
+
+  // Steps 1-6 for face f. widen > 0: the recovery search, over `widen` times the radius.
+  bool step(Id f, double widen) {
+    const bool wide = widen > 0;
+    const auto [ia, ib, ic] = faces_[f].v;
+    const Vec pa = point(ia), pb = point(ib), pc = point(ic);
+    // Step 2: T at the centroid; the normalized space centred there.
+    const Vec m = (pa + pb + pc) / 3;
+    const Matrix<3> t = field_.transformation(m, &hint_);
+    const Matrix<3> t_inv = t.inverse();
+    const Vec a = t * (pa - m), b = t * (pb - m), c = t * (pc - m);
+    Vec n = (b - a).cross(c - a);
+    const double twice_area = n.norm();
+    if (!(twice_area > 0)) return false;
+    n /= twice_area;
+    // Step 3: the ideal point on the normal, its mean distance from A, B, C delta (bisection:
+    // the mean grows with the height).
+    const double mean_side = ((b - a).norm() + (c - b).norm() + (a - c).norm()) / 3;
+    const double delta = ideal_distance(mean_side);
+    const double ra = a.norm(), rb = b.norm(), rc = c.norm();
+    auto mean_distance = [&](double h) {
+      return (std::hypot(h, ra) + std::hypot(h, rb) + std::hypot(h, rc)) / 3;
+    };
+    double lo = 0, hi = delta;
+    for (int k = 0; k < 40; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (mean_distance(mid) < delta ? lo : hi) = mid;
+    }
+    const double height = std::max(lo, 0.3 * mean_side);
+    const Vec p1 = height * n;
+    const double delta1 = std::max({(p1 - a).norm(), (p1 - b).norm(), (p1 - c).norm()});
+    const double far_vertex = std::max({ra, rb, rc});  // |D|, D the vertex furthest from M
+    // The relevant nodes: within height + r of M, r as in aft2d.cpp.
+    const double reach = wide ? 1.05 * (1.5 * height + delta1) * widen
+                              : 1.05 * (height + std::max(node_radius * delta1, 0.5));
+    const Vec radius = ball_box(t_inv, reach);
+    candidates_.clear();
+    nearby_.clear();
+    nodes_.overlapping(box(m - radius), box(m + radius), [&](Id v) {
+      if (v == ia || v == ib || v == ic) return;
+      const Vec q = t * (point(v) - m);
+      nearby_.push_back(q);
+      const double along = q.dot(n);
+      if (along <= 0) return;  // not on the domain side
+      if (!wide && (q - p1).norm() >= node_radius * delta1) return;
+      // Step 4(a): the sphere through D and Q with its centre on the line M-P1; the centre's
+      // height along n orders the candidates, the lowest first.
+      double order = (q.squaredNorm() - far_vertex * far_vertex) / (2 * along);
+      const double quality = tetrahedron_mean_ratio({a.data(), b.data(), c.data(), q.data()});
+      if (wide)
+        order = -quality;  // recovery: the best-shaped tetrahedron first
+      else if (quality < sliver)
+        return;
+      candidates_.push_back({order, v, q});
+    });
+    std::stable_sort(candidates_.begin(), candidates_.end(),
+                     [](const Candidate& x, const Candidate& y) { return x.order < y.order; });
+    // Step 4(b): new points along the height, after the nodes.
+    const int heights = wide ? 9 : 3;
+    for (int k = 0; k < heights; ++k) {
+      const double s = wide ? 1.5 - 0.125 * k : 1.0 - 0.2 * k;
+      candidates_.push_back({0, no_id, s * p1});
+    }
+    for (const Candidate& cand : candidates_) {
+      if (cand.node != no_id) {
+        if (consistent(f, point(cand.node), cand.node)) {
+          ++stats_.existing_node_chosen;
+          accept(f, cand.node);
+          return true;
+        }
+        continue;
+      }
+      // A new point keeps its distance from the front's nodes and faces.
+      const double spacing =
+          0.5 * std::min({1.0, (cand.normalized - a).norm(), (cand.normalized - b).norm(),
+                          (cand.normalized - c).norm()});
+      bool crowded = false;
+      for (const Vec& q : nearby_) crowded = crowded || (q - cand.normalized).norm() < spacing;
+      if (crowded) continue;
+      // Step 6: back to physical space with T^-1.
+      const Vec pd = m + t_inv * cand.normalized;
+      if (near_front(f, pd, m, t, t_inv, spacing)) continue;
+      if (consistent(f, pd, no_id)) {
+        const Id d = add_vertex(pd);
+        ++stats_.new_node_chosen;
+        accept(f, d);
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // Recovery: remove the tetrahedra within `scale` times its size of each face left over,
+  // put their faces back on the front and queue every front face again.
+  void refront(const std::vector<Id>& left, double scale) {
+    std::vector<Id> doomed;
+    std::vector<char> marked(alive_cell_.size(), 0);
+    for (Id f : left) {
+      if (!faces_[f].alive) continue;
+      const auto& v = faces_[f].v;
+      const Vec m = (point(v[0]) + point(v[1]) + point(v[2])) / 3;
+      double size = 0;
+      for (int k = 0; k < 3; ++k) size = std::max(size, (point(v[k]) - m).norm());
+      const double r = scale * 2 * size;
+      const Vec reach(r, r, r);
+      // Seeds: the tetrahedra behind the front faces near the face; then their neighbours
+      // through the mesh, while their centroid lies within the ball.
+      std::vector<Id> queue;
+      face_index_.overlapping(box(m - reach), box(m + reach), [&](Id g) {
+        const Id behind = faces_[g].behind;
+        if (behind != no_id && !marked[behind / 4]) {
+          marked[behind / 4] = 1;
+          queue.push_back(behind / 4);
+        }
+      });
+      for (std::size_t i = 0; i < queue.size(); ++i) {
+        const Id c = queue[i];
+        doomed.push_back(c);
+        for (int k = 0; k < 4; ++k) {
+          const Id nb = neighbours_[4 * std::size_t(c) + k];
+          if (nb == no_id || marked[nb]) continue;
+          const auto cell = mesh_.cell(nb);
+          const Vec centroid =
+              (point(cell[0]) + point(cell[1]) + point(cell[2]) + point(cell[3])) / 4;
+          if ((centroid - m).norm() > r) continue;
+          marked[nb] = 1;
+          queue.push_back(nb);
+        }
+      }
+    }
+    std::sort(doomed.begin(), doomed.end());  // deterministic, whatever the search order
+    for (Id c : doomed) remove_cell(c, marked);
+    stats_.removed += doomed.size();
+    // Every face waits its turn again, with fresh attempts.
+    for (Id f = 0; f < faces_.size(); ++f) {
+      Face& face = faces_[f];
+      if (!face.alive) continue;
+      face.attempts = 0;
+      face.key = face_key(face.v);
+      face.stamp = ++queued_;
+      heap_.push({face.key, f, face.stamp});
+    }
+  }
+
+  // Removes tetrahedron c (doomed[c] set for every cell removed in this round): each of its
+  // faces becomes a front face (the removed region on its positive side) unless the region
+  // beyond is being removed too or is unmeshed (then the front face there leaves). Links
+  // between two removed cells are left as they are: neither is read again.
+  void remove_cell(Id c, const std::vector<char>& doomed) {
+    const auto cell = mesh_.cell(c);
+    const std::array<Id, 4> v{cell[0], cell[1], cell[2], cell[3]};
+    alive_cell_[c] = false;
+    --live_cells_;
+    for (int i = 0; i < 4; ++i) {
+      const auto& local = SimplexNumbering<3>::facet[i];
+      const std::array<Id, 3> face{v[local[0]], v[local[1]], v[local[2]]};
+      const Id nb = neighbours_[4 * std::size_t(c) + i];
+      neighbours_[4 * std::size_t(c) + i] = no_id;
+      if (nb != no_id) {
+        if (doomed[nb]) continue;  // removed too (before or after c): nothing between them
+        Id j = 0;
+        while (neighbours_[4 * std::size_t(nb) + j] != c) ++j;
+        neighbours_[4 * std::size_t(nb) + j] = no_id;
+        add_face(face, 4 * nb + j);
+        continue;
+      }
+      const Id f = find_face(face[0], face[1], face[2]);
+      if (f != no_id && faces_[f].behind == 4 * c + Id(i)) {
+        remove_face(f);  // unmeshed on both sides now
+      } else {
+        add_face(face, no_id);  // a boundary face, on the front again
+      }
+    }
+  }
+
+  // The mesh without the removed tetrahedra and the vertices they alone used; the neighbours
+  // renumbered to match.
+  void finish(Aft3Result& result) {
+    std::vector<Id> new_cell(alive_cell_.size(), no_id);
+    Id cells = 0;
+    for (Id c = 0; c < alive_cell_.size(); ++c)
+      if (alive_cell_[c]) new_cell[c] = cells++;
+    std::vector<Id> new_vert(mesh_.num_verts(), no_id);
+    Mesh3 out;
+    auto vertex = [&](Id v) {
+      if (new_vert[v] == no_id) new_vert[v] = out.add_vertex(point(v));
+      return new_vert[v];
+    };
+    // The boundary vertices first, in the input order (those of no face left out).
+    std::vector<char> on_boundary(first_interior_, 0);
+    for (Id v : mesh_.facet2vert) on_boundary[v] = 1;
+    for (Id v = 0; v < first_interior_; ++v)
+      if (on_boundary[v]) vertex(v);
+    out.cell2vert.reserve(4 * std::size_t(cells));
+    std::vector<Id> neighbours(4 * std::size_t(cells), no_id);
+    for (Id c = 0; c < alive_cell_.size(); ++c) {
+      if (!alive_cell_[c]) continue;
+      const auto cell = mesh_.cell(c);
+      out.add_cell({vertex(cell[0]), vertex(cell[1]), vertex(cell[2]), vertex(cell[3])});
+      for (int k = 0; k < 4; ++k) {
+        const Id nb = neighbours_[4 * std::size_t(c) + k];
+        neighbours[4 * std::size_t(new_cell[c]) + k] = nb == no_id ? no_id : new_cell[nb];
+      }
+    }
+    out.facet2vert = mesh_.facet2vert;
+    for (Id& v : out.facet2vert) v = new_vert[v];
+    out.facet_marker = std::move(mesh_.facet_marker);
+    result.mesh = std::move(out);
+    result.neighbours = std::move(neighbours);
+    result.stats = stats_;
+  }
+
+  void stall(Aft3Result& result, Id f, const std::string& why) {
+    const auto& v = faces_[f].v;
+    std::size_t alive = 0;
+    for (const Face& face : faces_) alive += face.alive;
+    std::ostringstream msg;
+    msg.precision(6);
+    msg << "the front stalled at the face";
+    for (int k = 0; k < 3; ++k) {
+      const Vec p = point(v[k]);
+      msg << (k ? ", " : " ") << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+    }
+    msg << ": " << why << "; " << alive << " front faces left, " << live_cells_
+        << " tetrahedra made";
+    finish(result);
+    result.status = Aft3Result::Status::stalled;
+    result.message = msg.str();
+  }
+
+  const SizeField<3>& field_;
+  const Aft3Options& options_;
+  Mesh3 mesh_;
+  std::vector<Face> faces_;
+  std::vector<Edge> edges_;
+  std::unordered_map<std::uint64_t, Id> edge_of_;
+  std::vector<Id> neighbours_;
+  std::vector<bool> alive_cell_;
+  std::size_t live_cells_ = 0;
+  std::vector<Id> first_face_;  // per vertex: the first front face that has it
+  std::vector<int> degree_;     // per vertex: the front faces that have it
+  Id first_interior_ = 0;
+  // Front nodes, faces and sides for the searches of steps 2 and 5 (17.4.4 keeps one tree for
+  // the faces and one for the sides; the nodes have a third).
+  using NodeIndex =
+      std::conditional_t<std::is_same_v<Index, BucketGrid<3>>, BucketGrid<3, true>, Index>;
+  NodeIndex nodes_;
+  Index face_index_, edge_index_;
+  std::vector<Candidate> candidates_;
+  std::vector<Vec> nearby_;
+  std::vector<Id> free_faces_, free_edges_, given_up_;
+  std::uint32_t queued_ = 0;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap_;
+  Aft3Stats stats_;
+  Id hint_ = no_id;
+  mutable Vec probe_point_;  // the new point under test
+};
+
+}  // namespace
+
+Aft3Result advance_front_3d(const Front3& front, const SizeField<3>& field,
+                            const Aft3Options& options) {
+  return Generator<BoxTree<3>>(front, field, options).run();
+}
+
+}  // namespace aftmesh
