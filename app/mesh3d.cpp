@@ -108,10 +108,10 @@ int mesh_surface(const MeshSurfaceOptions& o) {
                 total.cpu, 1e6 * total.wall / std::max<double>(result.mesh.num_cells(), 1));
     const Aft3Stats& st = result.stats;
     std::printf(
-        "  front steps %zu, retries %zu, recoveries %zu, re-frontings %zu (%zu tetrahedra "
-        "removed); existing nodes chosen %zu, new points %zu\n",
-        st.steps, st.retries, st.recoveries, st.refronts, st.removed, st.existing_node_chosen,
-        st.new_node_chosen);
+        "  front steps %zu, retries %zu, recoveries %zu, cavities closed from a point %zu, "
+        "re-frontings %zu (%zu tetrahedra removed); existing nodes chosen %zu, new points %zu\n",
+        st.steps, st.retries, st.recoveries, st.cavities, st.refronts, st.removed,
+        st.existing_node_chosen, st.new_node_chosen);
   }
   return 0;
 }

@@ -148,14 +148,14 @@ class Generator {
           continue;
         }
         ++stats_.recoveries;
-        if (step(f, 2.0)) continue;  // the wider search
-        given_up_.push_back(f);      // waits for the re-fronting
+        step(f, 2.0);  // the wider search; if it fails, the face waits for the front's end
       }
-      std::vector<Id> left;
-      for (Id f : given_up_)
+      std::vector<Id> left;  // every face still on the front has been given up
+      for (Id f = 0; f < faces_.size(); ++f)
         if (faces_[f].alive) left.push_back(f);
-      given_up_.clear();
       if (left.empty()) break;
+      // The cavities that are left: each closed by one new point where one sees all its faces.
+      if (close_cavities()) continue;
       if (stats_.refronts >= std::size_t(options_.max_refronts)) {
         stall(result, left.front(), "no consistent tetrahedron on this face");
         return result;
@@ -487,20 +487,24 @@ class Generator {
     const double twice_area = n.norm();
     if (!(twice_area > 0)) return false;
     n /= twice_area;
-    // Step 3: the ideal point on the normal, its mean distance from A, B, C delta (bisection:
-    // the mean grows with the height).
+    // Step 3: the ideal point on the normal, its mean distance from A, B, C delta. The mean
+    // grows with the height h and is convex in it: Newton's method from above converges
+    // monotonically (to 1e-12 in a few steps); no height gives delta when the face's vertices
+    // are already further than that from M (then the lowest height allowed below).
     const double mean_side = ((b - a).norm() + (c - b).norm() + (a - c).norm()) / 3;
     const double delta = ideal_distance(mean_side);
-    const double ra = a.norm(), rb = b.norm(), rc = c.norm();
-    auto mean_distance = [&](double h) {
-      return (std::hypot(h, ra) + std::hypot(h, rb) + std::hypot(h, rc)) / 3;
-    };
-    double lo = 0, hi = delta;
-    for (int k = 0; k < 40; ++k) {
-      const double mid = 0.5 * (lo + hi);
-      (mean_distance(mid) < delta ? lo : hi) = mid;
+    const double ra2 = a.squaredNorm(), rb2 = b.squaredNorm(), rc2 = c.squaredNorm();
+    double h = delta;
+    for (int k = 0; k < 8; ++k) {
+      const double da = std::sqrt(h * h + ra2), db = std::sqrt(h * h + rb2),
+                   dc = std::sqrt(h * h + rc2);
+      const double excess = (da + db + dc) / 3 - delta;
+      const double slope = h * (1 / da + 1 / db + 1 / dc) / 3;
+      if (excess <= 1e-12 * delta || slope <= 0) break;
+      h = std::max(h - excess / slope, 0.0);
     }
-    const double height = std::max(lo, 0.3 * mean_side);
+    const double height = std::max(h, 0.3 * mean_side);
+    const double ra = std::sqrt(ra2), rb = std::sqrt(rb2), rc = std::sqrt(rc2);
     const Vec p1 = height * n;
     const double delta1 = std::max({(p1 - a).norm(), (p1 - b).norm(), (p1 - c).norm()});
     const double far_vertex = std::max({ra, rb, rc});  // |D|, D the vertex furthest from M
@@ -562,6 +566,77 @@ class Generator {
       }
     }
     return false;
+  }
+
+  // Recovery, last step: the front that is left falls into cavities (faces joined by shared
+  // vertices); a cavity of at most max_cavity faces with a point P strictly on the positive
+  // side of each of its faces (P in its kernel: the cavity is star-shaped from P) is closed
+  // by the tetrahedra joining each face to P, each checked as any other (step 5). P is sought
+  // by raising the smallest distance to the faces' planes (a subgradient ascent from the
+  // centroid), which ends near the centre of the kernel. Returns whether any cavity closed.
+  bool close_cavities() {
+    constexpr std::size_t max_cavity = 400;
+    std::vector<Id> component(faces_.size(), no_id);
+    bool closed = false;
+    for (Id start = 0; start < faces_.size(); ++start) {
+      if (!faces_[start].alive || component[start] != no_id) continue;
+      std::vector<Id> cavity{start};
+      component[start] = start;
+      for (std::size_t i = 0; i < cavity.size() && cavity.size() <= max_cavity; ++i)
+        for (Id v : faces_[cavity[i]].v)
+          for (Id g = first_face_[v]; g != no_id;) {
+            const Face& face = faces_[g];
+            if (component[g] == no_id) {
+              component[g] = start;
+              cavity.push_back(g);
+            }
+            g = face.next[face.v[0] == v ? 0 : face.v[1] == v ? 1 : 2];
+          }
+      if (cavity.size() > max_cavity || cavity.size() < 4) continue;
+      closed = close_cavity(cavity) || closed;
+    }
+    return closed;
+  }
+
+  bool close_cavity(const std::vector<Id>& cavity) {
+    std::vector<Vec> normals, anchors;
+    Vec p = Vec::Zero();
+    double size = 0;
+    for (Id f : cavity) {
+      const auto& v = faces_[f].v;
+      const Vec a = point(v[0]), b = point(v[1]), c = point(v[2]);
+      Vec n = (b - a).cross(c - a);
+      const double norm = n.norm();
+      if (!(norm > 0)) return false;
+      normals.push_back(n / norm);
+      anchors.push_back(a);
+      p += (a + b + c) / 3;
+      size = std::max({size, (b - a).norm(), (c - b).norm(), (a - c).norm()});
+    }
+    p /= double(cavity.size());
+    for (int iteration = 0; iteration < 400; ++iteration) {
+      std::size_t worst = 0;
+      double smallest = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < cavity.size(); ++i) {
+        const double d = normals[i].dot(p - anchors[i]);
+        if (d < smallest) smallest = d, worst = i;
+      }
+      if (smallest > 0.2 * size) break;
+      p += 0.02 * size * normals[worst];
+    }
+    for (Id f : cavity) {
+      const auto& v = faces_[f].v;
+      if (predicates::orient3d(point(v[0]).data(), point(v[1]).data(), point(v[2]).data(),
+                               p.data()) <= 0)
+        return false;
+      if (!consistent(f, p, no_id)) return false;
+    }
+    const Id d = add_vertex(p);
+    ++stats_.new_node_chosen;
+    ++stats_.cavities;
+    for (Id f : cavity)
+      if (faces_[f].alive) accept(f, d);  // twins close as the fan goes round
+    return true;
   }
 
   // Recovery: remove the tetrahedra within `scale` times its size of each face left over,
@@ -722,7 +797,7 @@ class Generator {
   Index face_index_, edge_index_;
   std::vector<Candidate> candidates_;
   std::vector<Vec> nearby_;
-  std::vector<Id> free_faces_, free_edges_, given_up_;
+  std::vector<Id> free_faces_, free_edges_;
   std::uint32_t queued_ = 0;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap_;
   Aft3Stats stats_;
@@ -730,10 +805,39 @@ class Generator {
   mutable Vec probe_point_;  // the new point under test
 };
 
+// The ratio of the largest to the smallest spacing (det T^(-1/3)) the field asks for, sampled
+// at the front's nodes and on a 16^3 lattice over their box.
+double spacing_ratio(const Front3& front, const SizeField<3>& field) {
+  if (front.points.empty()) return 1;
+  Vec lo = front.points[0], hi = lo;
+  for (const Vec& p : front.points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  double smallest = std::numeric_limits<double>::infinity(), largest = 0;
+  Id hint = no_id;
+  auto sample = [&](const Vec& x) {
+    const double h = 1 / std::cbrt(std::abs(field.transformation(x, &hint).determinant()));
+    smallest = std::min(smallest, h);
+    largest = std::max(largest, h);
+  };
+  const std::size_t stride = std::max<std::size_t>(1, front.points.size() / 1024);
+  for (std::size_t i = 0; i < front.points.size(); i += stride) sample(front.points[i]);
+  for (int i = 0; i <= 16; ++i)
+    for (int j = 0; j <= 16; ++j)
+      for (int k = 0; k <= 16; ++k)
+        sample(lo + Vec(i / 16.0 * (hi.x() - lo.x()), j / 16.0 * (hi.y() - lo.y()),
+                        k / 16.0 * (hi.z() - lo.z())));
+  return smallest > 0 ? largest / smallest : std::numeric_limits<double>::infinity();
+}
+
 }  // namespace
 
 Aft3Result advance_front_3d(const Front3& front, const SizeField<3>& field,
                             const Aft3Options& options) {
+  // A bucket grid where the spacing varies less than 32:1, the ADT beyond (as aft2d.cpp).
+  if (spacing_ratio(front, field) <= 32)
+    return Generator<BucketGrid<3>>(front, field, options).run();
   return Generator<BoxTree<3>>(front, field, options).run();
 }
 

@@ -30,7 +30,9 @@ struct Front3 {
 
 struct Aft3Options {
   // A face with no consistent candidate is retried later; after this many tries the wider
-  // recovery search runs, and if that fails too the face waits for the re-fronting below.
+  // recovery search runs, and if that fails too the face waits for the end of the front: then
+  // each small cavity left that is star-shaped from a point is closed from that point, and
+  // the others are re-fronted.
   int max_attempts = 6;
   // Re-fronting rounds (remove the tetrahedra around the faces left over and advance again)
   // before the run is declared stalled.
@@ -40,7 +42,7 @@ struct Aft3Options {
 };
 
 struct Aft3Stats {
-  std::size_t steps = 0, retries = 0, recoveries = 0, refronts = 0, removed = 0;
+  std::size_t steps = 0, retries = 0, recoveries = 0, refronts = 0, removed = 0, cavities = 0;
   std::size_t existing_node_chosen = 0, new_node_chosen = 0;
 };
 
