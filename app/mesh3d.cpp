@@ -4,6 +4,7 @@
 #include <aftmesh/core/error.hpp>
 #include <aftmesh/core/validation.hpp>
 #include <aftmesh/remesh/aft3d.hpp>
+#include <aftmesh/remesh/curve.hpp>
 #include <aftmesh/remesh/surface3d.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
 
@@ -66,11 +67,11 @@ int mesh_surface(const MeshSurfaceOptions& o) {
     }
     const double predicted = surface.volume * density / double(std::max<std::size_t>(samples, 1)) /
                              (1 / (6 * std::sqrt(2.0)));
-    if (predicted > o.max_elements)
+    if (!(predicted <= o.max_elements))
       throw InputError(o.surface, "",
-                       "the spacing asks for about " + std::to_string(std::llround(predicted)) +
-                           " tetrahedra, more than --max-elements " +
-                           std::to_string(std::llround(o.max_elements)));
+                       "the size field asks for about " + format_count(predicted) +
+                           " tetrahedra, more than the limit of " + format_count(o.max_elements) +
+                           " (check the spacing's units; --max-elements N raises the limit)");
   }
   Aft3Result result;
   {

@@ -50,3 +50,9 @@ aftmesh_set_warnings(remesh_analytic_bench)
 add_executable(convergence_study convergence_study.cpp)
 target_link_libraries(convergence_study PRIVATE aftmesh::remesh CLI11::CLI11)
 aftmesh_set_warnings(convergence_study)
+
+# Generation time of the 3D advancing front against the number of tetrahedra (17.3.14).
+add_executable(aft3d_bench aft3d_bench.cpp)
+target_link_libraries(aft3d_bench PRIVATE aftmesh::remesh CLI11::CLI11)
+target_compile_definitions(aft3d_bench PRIVATE AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
+aftmesh_set_warnings(aft3d_bench)

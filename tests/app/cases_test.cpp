@@ -1,7 +1,9 @@
 // Every case of cases/ (each folder with a domain.json, found when the tests run) meshed by the
 // tool as a user runs it: `aftmesh mesh` succeeds, `aftmesh quality` finds the mesh valid
 // (positive cells, conforming, boundary, area), with the boundary the generator reported and a
-// floor on the smallest angle (17.3.15); and twice over, giving the same bytes.
+// floor on the smallest angle (17.3.15); and twice over, giving the same bytes. The same for
+// the 3D cases (each folder with a surface.mesh: a closed surface that `aftmesh mesh` fills
+// with tetrahedra, #8).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -30,10 +32,13 @@ const std::vector<std::string> kExpected = {
 constexpr double kMinAngleFloor = 20;
 const std::set<std::string> kStretched = {"fig17-9-background"};
 
-std::vector<std::string> case_names() {
+const std::vector<std::string> kExpected3d = {"ball", "cube", "cube-cavity", "wing-box"};
+
+// The folders of cases/ that hold `file`.
+std::vector<std::string> case_names(const char* file = "domain.json") {
   std::vector<std::string> names;
   for (const fs::directory_entry& e : fs::directory_iterator(AFTMESH_CASES))
-    if (fs::exists(e.path() / "domain.json")) names.push_back(e.path().filename().string());
+    if (fs::exists(e.path() / file)) names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   return names;
 }
@@ -135,6 +140,52 @@ TEST(Cases, TheDocumentedCasesArePresent) {
   for (const std::string& expected : kExpected)
     EXPECT_TRUE(std::binary_search(names.begin(), names.end(), expected))
         << "cases/" << expected << "/domain.json is missing";
+  const std::vector<std::string> names3d = case_names("surface.mesh");
+  for (const std::string& expected : kExpected3d)
+    EXPECT_TRUE(std::binary_search(names3d.begin(), names3d.end(), expected))
+        << "cases/" << expected << "/surface.mesh is missing";
 }
+
+// The 3D cases, at the sizes that grow inward from their surfaces (the default).
+using SurfaceCase = Case;
+
+TEST_P(SurfaceCase, MeshesToAValidMesh) {
+  const std::string surface = std::string(AFTMESH_CASES) + "/" + GetParam() + "/surface.mesh";
+  const std::string mesh = (dir_ / "mesh.mesh").string();
+  Result r = run("mesh " + surface + " -o " + mesh);
+  ASSERT_EQ(r.code, 0) << r.err;
+  unsigned long vertices = 0, tetrahedra = 0, faces = 0;
+  const std::size_t counts = r.out.rfind(": ", r.out.find(" vertices, "));
+  ASSERT_NE(counts, std::string::npos) << r.out;
+  ASSERT_EQ(
+      std::sscanf(r.out.c_str() + counts + 2, "%lu vertices, %lu tetrahedra, %lu boundary faces",
+                  &vertices, &tetrahedra, &faces),
+      3)
+      << r.out;
+  EXPECT_GT(tetrahedra, faces / 2);
+  r = run("quality --json - " + mesh);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const nlohmann::json report = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(report.at("valid").get<bool>()) << r.out;
+  EXPECT_EQ(report.at("dimension").get<int>(), 3);
+  EXPECT_EQ(report.at("cells").get<unsigned long>(), tetrahedra);
+  EXPECT_EQ(report.at("boundary_facets").get<unsigned long>(), faces);
+  EXPECT_GT(report.at("dihedral_angles").at("min").get<double>(), 0);
+}
+
+TEST_P(SurfaceCase, SameInputSameBytes) {
+  const std::string surface = std::string(AFTMESH_CASES) + "/" + GetParam() + "/surface.mesh";
+  for (const char* run_dir : {"a", "b"}) {
+    fs::create_directories(dir_ / run_dir);
+    const Result r = run("mesh " + surface + " -o " + (dir_ / run_dir / "mesh.msh").string());
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  const std::string a = slurp(dir_ / "a" / "mesh.msh"), b = slurp(dir_ / "b" / "mesh.msh");
+  EXPECT_FALSE(a.empty());
+  EXPECT_TRUE(a == b) << "mesh.msh differs between two runs";
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases3d, SurfaceCase, ::testing::ValuesIn(case_names("surface.mesh")),
+                         test_name);
 
 }  // namespace

@@ -95,6 +95,36 @@ TEST(Cli, MeshRefusesARunawaySizeField) {
   EXPECT_EQ(r.code, 0) << r.err;
 }
 
+// 3D (#8): a surface that is not closed is bad input naming the open edge, a spacing that asks
+// for too many tetrahedra is refused before any work, and nothing is written either way.
+TEST(Cli, MeshOfASurfaceChecksItFirst) {
+  const std::string open = temp("open.stl"), out = temp("never.mesh");
+  std::filesystem::remove(out);
+  {
+    std::ofstream f(open);
+    f << "solid open\n";
+    const char* faces[3][3] = {{"0 0 0", "0 1 0", "1 0 0"},
+                               {"0 0 0", "1 0 0", "0 0 1"},
+                               {"0 0 0", "0 0 1", "0 1 0"}};  // the fourth face missing
+    for (const auto& t : faces)
+      f << "facet normal 0 0 0\nouter loop\nvertex " << t[0] << "\nvertex " << t[1] << "\nvertex "
+        << t[2] << "\nendloop\nendfacet\n";
+    f << "endsolid open\n";
+  }
+  Result r = run("mesh " + open + " -o " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find(open), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not watertight"), std::string::npos) << r.err;
+  r = run("mesh " AFTMESH_CASES "/cube/surface.mesh --size 1e-3 -o " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("tetrahedra, more than the limit of 5e+07"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  r = run("mesh " AFTMESH_CASES "/cube/surface.mesh --size 0.1 -o " + out);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("tetrahedra, 1320 boundary faces"), std::string::npos) << r.out;
+}
+
 // Nothing lost (#11): a run killed while it writes leaves the user's previous file exactly as
 // it was. The tool writes to ".NAME.tmpPID" beside the target and renames it at the end; the
 // test waits until that temporary holds data, kills the run there, and checks the target.
