@@ -5,6 +5,7 @@
 #include <aftmesh/core/validation.hpp>
 #include <aftmesh/remesh/aft3d.hpp>
 #include <aftmesh/remesh/curve.hpp>
+#include <aftmesh/remesh/improve3d.hpp>
 #include <aftmesh/remesh/surface3d.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
 
@@ -82,6 +83,12 @@ int mesh_surface(const MeshSurfaceOptions& o) {
   }
   lap("advancing front (17.3.14)");
   if (result.status != Aft3Result::Status::done) throw WorkError(o.surface + ": " + result.message);
+  Improve3Stats improve;
+  {
+    Progress progress("improving");
+    improve = improve_mesh_3d(result.mesh, *field);
+  }
+  lap("swaps and smoothing (#8 point 4)");
   CheckOptions check_options;
   check_options.expected_measure = surface.volume;
   check_options.measure_tolerance = 1e-12;
@@ -113,6 +120,12 @@ int mesh_surface(const MeshSurfaceOptions& o) {
         "re-frontings %zu (%zu tetrahedra removed); existing nodes chosen %zu, new points %zu\n",
         st.steps, st.retries, st.recoveries, st.cavities, st.refronts, st.removed,
         st.existing_node_chosen, st.new_node_chosen);
+    std::printf(
+        "  2-3 swaps %zu, 3-2 swaps %zu, edge removals %zu, smoothing moves %zu; mean ratio: "
+        "minimum %.3f -> %.3f, mean %.3f -> %.3f\n",
+        improve.swaps23, improve.swaps32, improve.edge_removals, improve.moves,
+        improve.min_quality_before, improve.min_quality_after, improve.mean_quality_before,
+        improve.mean_quality_after);
   }
   return 0;
 }

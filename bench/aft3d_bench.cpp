@@ -6,7 +6,7 @@
 //             improved (#4), copied onto the six sides (not timed in the totals)
 //   check     check_closed_surface (#8 point 1)
 //   front     advance_front_3d (17.3.14)
-//   improve   improve_mesh_3d, when the build has it (#8 point 4)
+//   improve   improve_mesh_3d (#8 point 4: swaps and smoothing)
 //
 // then least-squares fits of time = a NE^b on log-log axes, the peak resident memory of the
 // process per tetrahedron (bytes; the largest run sets it), and the quality of each mesh. Every
@@ -21,6 +21,7 @@
 #include <aftmesh/remesh/aft3d.hpp>
 #include <aftmesh/remesh/domain2d.hpp>
 #include <aftmesh/remesh/improve2d.hpp>
+#include <aftmesh/remesh/improve3d.hpp>
 #include <aftmesh/remesh/quality.hpp>
 #include <aftmesh/remesh/surface3d.hpp>
 
@@ -102,9 +103,9 @@ double peak_rss_bytes() {
 struct Run {
   double h = 0;
   std::size_t ne = 0, nv = 0, faces = 0;
-  double check = 0, front = 0, total = 0;
+  double check = 0, front = 0, improve = 0, total = 0;
   Aft3Stats stats;
-  QualityReport quality;
+  QualityReport before, quality;  // before and after the improvement
 };
 
 Run run_once(double h) {
@@ -119,9 +120,14 @@ Run run_once(double h) {
   const double t2 = cpu_seconds();
   if (result.status != Aft3Result::Status::done)
     fail("cube at " + std::to_string(h) + ": " + result.message);
+  r.before = quality_report(result.mesh, field);
+  const double t3 = cpu_seconds();
+  improve_mesh_3d(result.mesh, field);
+  const double t4 = cpu_seconds();
   r.check = t1 - t0;
   r.front = t2 - t1;
-  r.total = r.check + r.front;
+  r.improve = t4 - t3;
+  r.total = r.check + r.front + r.improve;
   r.ne = result.mesh.num_cells();
   r.nv = result.mesh.num_verts();
   r.faces = closed.faces.size();
@@ -154,16 +160,19 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "h %.4f: %zu tetrahedra in %.2f s\n", h, r.ne, r.total);
   }
   std::printf(
-      "| H | boundary faces | vertices | tetrahedra | check (s) | front (s) | total (s) | "
-      "us per tetrahedron | retries | cavities | re-frontings | min dihedral | mean "
-      "ratio | sides in band |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "| H | boundary faces | vertices | tetrahedra | check (s) | front (s) | improve (s) | "
+      "total (s) | us per tetrahedron | retries | cavities | re-frontings | min dihedral "
+      "(before) | mean ratio (before) | sides in band (before) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Run& r : runs)
     std::printf(
-        "| %.4f | %zu | %zu | %zu | %.3f | %.3f | %.3f | %.2f | %zu | %zu | %zu | %.2f | "
-        "%.3f | %.1f%% |\n",
-        r.h, r.faces, r.nv, r.ne, r.check, r.front, r.total, 1e6 * r.total / double(r.ne),
-        r.stats.retries, r.stats.cavities, r.stats.refronts, r.quality.min_angle,
-        r.quality.mean_quality, 100 * r.quality.side_lengths.in_band_fraction());
+        "| %.4f | %zu | %zu | %zu | %.3f | %.3f | %.3f | %.3f | %.2f | %zu | %zu | %zu | "
+        "%.2f (%.2f) | %.3f (%.3f) | %.1f%% (%.1f%%) |\n",
+        r.h, r.faces, r.nv, r.ne, r.check, r.front, r.improve, r.total,
+        1e6 * r.total / double(r.ne), r.stats.retries, r.stats.cavities, r.stats.refronts,
+        r.quality.min_angle, r.before.min_angle, r.quality.mean_quality, r.before.mean_quality,
+        100 * r.quality.side_lengths.in_band_fraction(),
+        100 * r.before.side_lengths.in_band_fraction());
   // Least squares on log-log axes: log t = log a + b log NE.
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   int n = 0;

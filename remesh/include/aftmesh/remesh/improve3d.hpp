@@ -1,0 +1,89 @@
+#pragma once
+// Quality improvement of tetrahedral meshes (#8 point 4): vertex smoothing in the metric and
+// topological operations that raise the minimum quality, never inverting.
+//
+// The chapter describes the enhancement for triangles only (17.3.12: diagonal swapping and
+// spring smoothing); the 3D operations here are a departure from it, after Klingner and
+// Shewchuk ("Aggressive tetrahedral mesh improvement", 2007) and Shewchuk ("Two discrete
+// optimization algorithms for the topological improvement of tetrahedral meshes", 2002):
+//
+//   Edge removal: the n tetrahedra (a, b, p_i, p_i+1) around an interior edge a-b, n = 3..7
+//   (the ring p_0 .. p_n-1 counter-clockwise seen from b), become the 2(n - 2) tetrahedra
+//   (t, b) and (t', a) of the triangulation of the ring whose worst is best (t a triangle of
+//   it, t' the same turned over; Klincsek's dynamic program); n = 3 is the 3-2 swap:
+//
+//            b                             b
+//          / | \    3 around a-b          / \      2 sharing the face p0 p1 p2:
+//        p2 -|- p1        ->            p2---p1    (p0, p1, p2, b), (p0, p2, p1, a)
+//          \ p0 /                         \p0/
+//            a                             a
+//
+//   2-3: the two tetrahedra (f0, f1, f2, d) and (f0, f2, f1, e) on an interior face f0 f1 f2
+//   become the three (e, d, f_k, f_k+1) around the new edge d-e, the inverse of the 3-2 swap.
+//
+//   Smoothing: each interior vertex, the one with the worst star first, goes to the centroid
+//   of its neighbours (the spring smoothing of 17.3.12) and then along the steepest descent,
+//   in the metric, of the sum of 1/quality over its star (a line search: a step of a tenth
+//   of its sides' metric length, then the minimum of the parabola through it).
+//
+// Quality: the mean ratio 12 (3V)^(2/3) / sum l^2 (1 for the regular tetrahedron, 0 when
+// flat) of the tetrahedron mapped by T = field.transformation(centroid), as quality_report
+// measures it (quality.hpp). An operation is made only when the smallest quality of the cells
+// it makes exceeds the smallest of the cells it removes by `min_gain`, a vertex move only
+// when the smallest quality of its star rises by `min_gain` (and the sum of 1/quality falls),
+// and every cell made or moved is positively oriented by the exact predicate
+// (predicates::orient3d > 0).
+//
+// What never changes: the boundary facets (facet2vert, facet_marker: same vertices, same
+// order), the vertices of boundary facets and of faces between cells of different markers
+// (they never move), the vertex numbering, and each region: operations only replace cells of
+// one cell_marker by cells of the same marker. Cells are renumbered (the order of the cells
+// kept stays, new ones take the places of removed ones, the rest is compacted). Vertex and
+// cell fields are not carried.
+//
+// Deterministic: the order of the work is by quality and then by id, never by addresses.
+// Cost: about 0.3 s per 10^5 tetrahedra (4 passes; cube at spacing 0.05, 58 000 tetrahedra,
+// 0.15 s), the topological rounds under a fifth of it, the smoothing the rest.
+#include <aftmesh/core/mesh.hpp>
+#include <aftmesh/metric/size_field.hpp>
+
+#include <cstddef>
+
+namespace aftmesh {
+
+struct Improve3Options {
+  // Rounds of (topological operations, smoothing), followed by one more round of topological
+  // operations. The rounds stop early when one changes nothing.
+  int passes = 4;
+  // Topological operations start from the cells of quality below this, worst first (the cells
+  // they make are looked at too when they are below it).
+  double swap_below = 0.7;
+  // Edges with 3..max_ring_size tetrahedra around them are candidates for edge removal (3 is
+  // the 3-2 swap); at most 7 (Shewchuk: larger rings seldom help).
+  int max_ring_size = 7;
+  // The smallest rise of the minimum quality for which an operation or a move is made: every
+  // change raises the minimum of what it touches, so the improvement never cycles.
+  double min_gain = 1e-5;
+  // Vertex moves per interior vertex and round (line searches of the smoothing).
+  int smoothing_steps = 1;
+  bool swaps = true;
+  bool smoothing = true;
+};
+
+struct Improve3Stats {
+  std::size_t swaps23 = 0;        // 2-3: a face replaced by an edge
+  std::size_t swaps32 = 0;        // 3-2: an edge of 3 tetrahedra replaced by a face
+  std::size_t edge_removals = 0;  // edges of 4..max_ring_size tetrahedra removed (4-4, 5-6, ...)
+  std::size_t moves = 0;          // vertex moves made by the smoothing
+  int passes = 0;                 // rounds run
+  // Mean ratio in the metric over all cells, before and after.
+  double min_quality_before = 0, min_quality_after = 0;
+  double mean_quality_before = 0, mean_quality_after = 0;
+};
+
+// Improves `mesh` (tetrahedra positively oriented, boundary facets listed) in the metric of
+// `field`. The mesh stays valid (check_mesh, core/validation.hpp), its volume unchanged.
+Improve3Stats improve_mesh_3d(Mesh3& mesh, const SizeField<3>& field,
+                              const Improve3Options& options = {});
+
+}  // namespace aftmesh

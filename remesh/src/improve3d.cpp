@@ -1,0 +1,679 @@
+// Quality improvement of tetrahedral meshes (#8 point 4): edge removal (3-2 and larger
+// rings), 2-3 swaps and vertex smoothing in the metric.
+//
+// Departure from the chapter: 17.3.12 gives the enhancement for triangles only (diagonal
+// swapping by the max-min angle rule, spring smoothing). In 3D a swap of the max-min kind is
+// a choice among the triangulations of a small cavity: the tetrahedra around an edge (edge
+// removal, Shewchuk 2002, with the 3-2 swap its smallest case) or the two on a face (the 2-3
+// swap); the spring smoothing becomes a quality-driven move of each interior vertex.
+#include <aftmesh/core/predicates.hpp>
+#include <aftmesh/core/simplex.hpp>
+#include <aftmesh/core/topology.hpp>
+#include <aftmesh/remesh/improve3d.hpp>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cassert>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <utility>
+#include <vector>
+
+namespace aftmesh {
+namespace {
+
+using Vec = Vector<3>;
+using Mat = Matrix<3>;
+using Tet = std::array<Id, 4>;
+constexpr auto& facet_of = SimplexNumbering<3>::facet;
+constexpr double infinity = std::numeric_limits<double>::infinity();
+constexpr int max_ring = 7;
+constexpr double wake_gain = 3e-3;
+
+// x^(1/3) for x >= 0, to a few units in the last place: Kahan's bit estimate (within 4%)
+// and two of Halley's iterations (each cubes the error). std::cbrt took a fifth of the time.
+double cube_root(double x) {
+  if (!(x > 1e-290)) return x > 0 ? std::cbrt(x) : 0.0;
+  double y = std::bit_cast<double>(std::bit_cast<std::uint64_t>(x) / 3 + 0x2a9f7893782da1ceULL);
+  for (int k = 0; k < 2; ++k) {
+    const double y3 = y * y * y;
+    y *= (y3 + 2 * x) / (2 * y3 + x);
+  }
+  return y;
+}
+
+// The mean ratio 12 (3V)^(2/3) / sum l^2 of the tetrahedron with edges e1, e2, e3 from its
+// first vertex (mapped): 1 for the regular one, 0 when flat, negative when inverted (as
+// tetrahedron_mean_ratio, quality.hpp).
+double mean_ratio(const Vec& e1, const Vec& e2, const Vec& e3) {
+  const double six_volume = e1.dot(e2.cross(e3));
+  const double sum_l2 = e1.squaredNorm() + e2.squaredNorm() + e3.squaredNorm() +
+                        (e2 - e1).squaredNorm() + (e3 - e1).squaredNorm() + (e3 - e2).squaredNorm();
+  if (!(sum_l2 > 0)) return 0;
+  const double c = cube_root(0.5 * std::abs(six_volume));  // (3V)^(1/3)
+  return std::copysign(std::min(1.0, 12 * c * c / sum_l2), six_volume);
+}
+
+// Three ids in increasing order: the key of a face.
+std::array<Id, 3> sorted(Id a, Id b, Id c) {
+  if (a > b) std::swap(a, b);
+  if (b > c) std::swap(b, c);
+  if (a > b) std::swap(a, b);
+  return {a, b, c};
+}
+
+// A change the topological round may make: the cells `old` replaced by `made`.
+struct Plan {
+  std::vector<Id> old;
+  std::vector<Tet> made;
+  std::vector<double> made_quality;
+  double quality = -infinity;  // the smallest of made_quality
+  int ring = 0;                // edge removal: the tetrahedra around the edge; 2-3: 0
+};
+
+class Improver {
+ public:
+  Improver(Mesh3& m, const SizeField<3>& field, const Improve3Options& options)
+      : m_(m), field_(field), o_(options) {
+    o_.max_ring_size = std::clamp(o_.max_ring_size, 3, max_ring);
+    n_ = cell_neighbours(m_);
+    where_.assign(m_.num_verts(), no_id);
+    removed_.assign(m_.num_cells(), 0);
+    q_.resize(m_.num_cells());
+    for (Id c = 0; c < m_.num_cells(); ++c) q_[c] = quality(cell(c));
+    mark_fixed();
+    dirty_.assign(m_.num_verts(), 1);
+    changed_.assign(m_.num_verts(), 1);
+  }
+
+  Improve3Stats run() {
+    summarize(stats_.min_quality_before, stats_.mean_quality_before);
+    for (int pass = 0; pass < o_.passes; ++pass) {
+      std::size_t changes = 0;
+      if (o_.swaps) changes += swap_round();
+      if (o_.smoothing) changes += smooth_round();
+      ++stats_.passes;
+      if (changes == 0) break;
+    }
+    if (o_.swaps) swap_round();
+    compact();
+    summarize(stats_.min_quality_after, stats_.mean_quality_after);
+    return stats_;
+  }
+
+ private:
+  Mesh3& m_;
+  const SizeField<3>& field_;
+  Improve3Options o_;
+  std::vector<Id> n_;          // neighbours: n_[4 c + i] across the face opposite vertex i of c
+  std::vector<double> q_;      // quality of each cell in the metric
+  std::vector<char> removed_;  // cells removed by an operation (their ids are in free_)
+  std::vector<Id> free_;
+  std::vector<Id> where_;  // per vertex: the size field's hint of the last query there
+  std::vector<char> fixed_;
+  // Vertices whose star changed since they were last smoothed (all at first): only these are
+  // looked at by the next smoothing round. changed_: the same since the last topological
+  // round; an operation on the edges and faces of a cell depends only on the cells around its
+  // vertices, so a cell none of whose vertices changed is not looked at again.
+  std::vector<char> dirty_, changed_;
+  Improve3Stats stats_;
+  // Scratch of the topological round.
+  std::vector<Id> ring_, ring_cells_;
+  Plan plan_, best_;
+
+  const double* p(Id v) const { return m_.point_data(v); }
+  Tet cell(Id c) const {
+    const Id* v = &m_.cell2vert[4 * std::size_t(c)];
+    return {v[0], v[1], v[2], v[3]};
+  }
+  int local(Id c, Id v) const {
+    for (int k = 0; k < 3; ++k)
+      if (m_.cell2vert[4 * std::size_t(c) + k] == v) return k;
+    return 3;
+  }
+
+  // The mean ratio of t mapped by T at its centroid.
+  double quality(const Tet& t) {
+    const Vec p0 = m_.point(t[0]);
+    const Vec e1 = m_.point(t[1]) - p0, e2 = m_.point(t[2]) - p0, e3 = m_.point(t[3]) - p0;
+    const Mat tm = field_.transformation(p0 + 0.25 * (e1 + e2 + e3), &where_[t[0]]);
+    return mean_ratio(tm * e1, tm * e2, tm * e3);
+  }
+  bool positive(const Tet& t) const {
+    return predicates::orient3d(p(t[0]), p(t[1]), p(t[2]), p(t[3])) > 0;
+  }
+
+  // Vertices that never move: those of listed boundary facets, of faces with one cell and of
+  // faces between cells of different markers (the regions keep their shapes).
+  void mark_fixed() {
+    fixed_.assign(m_.num_verts(), 0);
+    for (Id v : m_.facet2vert) fixed_[v] = 1;
+    for (Id c = 0; c < m_.num_cells(); ++c)
+      for (int i = 0; i < 4; ++i) {
+        const Id d = n_[4 * std::size_t(c) + i];
+        if (d == no_id || m_.marker_of_cell(d) != m_.marker_of_cell(c))
+          for (int k : facet_of[i]) fixed_[m_.cell2vert[4 * std::size_t(c) + k]] = 1;
+      }
+  }
+
+  void summarize(double& min, double& mean) const {
+    min = infinity;
+    double sum = 0;
+    std::size_t count = 0;
+    for (Id c = 0; c < Id(q_.size()); ++c)
+      if (!removed_[c]) min = std::min(min, q_[c]), sum += q_[c], ++count;
+    if (count == 0) min = 0;
+    mean = count ? sum / double(count) : 0;
+  }
+
+  // --- Topological operations ------------------------------------------------------------
+
+  Id new_cell() {
+    if (!free_.empty()) {
+      const Id c = free_.back();
+      free_.pop_back();
+      removed_[c] = 0;
+      return c;
+    }
+    const Id c = m_.num_cells();
+    m_.cell2vert.resize(m_.cell2vert.size() + 4);
+    if (!m_.cell_marker.empty()) m_.cell_marker.push_back(0);
+    n_.resize(n_.size() + 4, no_id);
+    q_.push_back(0);
+    removed_.push_back(0);
+    return c;
+  }
+
+  // Replaces the cells plan.old (one region, forming a cavity) by plan.made (positive, filling
+  // the same cavity), the neighbours kept up to date: each face of a made cell is either an
+  // outer face of the cavity (its cell beyond now sees the made cell) or shared by two made
+  // cells. Returns the ids of the made cells in `ids`.
+  void replace(const Plan& plan, std::vector<Id>& ids) {
+    struct Outer {
+      std::array<Id, 3> key;
+      Id beyond;
+    };
+    std::array<Outer, 2 * max_ring + 2> outer;
+    int outers = 0;
+    auto in_old = [&](Id c) {
+      return std::find(plan.old.begin(), plan.old.end(), c) != plan.old.end();
+    };
+    for (Id c : plan.old)
+      for (int i = 0; i < 4; ++i) {
+        const Id beyond = n_[4 * std::size_t(c) + i];
+        if (beyond != no_id && in_old(beyond)) continue;
+        const Id* v = &m_.cell2vert[4 * std::size_t(c)];
+        assert(outers < int(outer.size()));
+        outer[outers++] = {sorted(v[facet_of[i][0]], v[facet_of[i][1]], v[facet_of[i][2]]), beyond};
+      }
+    const int marker = m_.marker_of_cell(plan.old[0]);
+    ids.clear();
+    for (std::size_t j = 0; j < plan.made.size(); ++j)
+      ids.push_back(j < plan.old.size() ? plan.old[j] : new_cell());
+    for (std::size_t j = plan.made.size(); j < plan.old.size(); ++j) {
+      removed_[plan.old[j]] = 1;
+      free_.push_back(plan.old[j]);
+    }
+    for (std::size_t j = 0; j < plan.made.size(); ++j) {
+      std::copy(plan.made[j].begin(), plan.made[j].end(),
+                m_.cell2vert.begin() + 4 * std::ptrdiff_t(ids[j]));
+      if (!m_.cell_marker.empty()) m_.cell_marker[ids[j]] = marker;
+      q_[ids[j]] = plan.made_quality[j];
+      for (Id v : plan.made[j]) dirty_[v] = changed_[v] = 1;
+    }
+    for (std::size_t j = 0; j < plan.made.size(); ++j)
+      for (int i = 0; i < 4; ++i) {
+        const Tet& t = plan.made[j];
+        const auto key = sorted(t[facet_of[i][0]], t[facet_of[i][1]], t[facet_of[i][2]]);
+        Id& across = n_[4 * std::size_t(ids[j]) + i];
+        across = no_id;
+        bool found = false;
+        for (int k = 0; k < outers && !found; ++k)
+          if (outer[k].key == key) {
+            found = true;
+            across = outer[k].beyond;
+            if (across != no_id) {
+              // The face of `beyond` is the one opposite its vertex not on the key.
+              int far = 0;
+              for (int q = 0; q < 4; ++q) {
+                const Id w = m_.cell2vert[4 * std::size_t(across) + q];
+                if (w != key[0] && w != key[1] && w != key[2]) far = q;
+              }
+              n_[4 * std::size_t(across) + far] = ids[j];
+            }
+          }
+        for (std::size_t k = 0; k < plan.made.size() && !found; ++k) {
+          if (k == j) continue;
+          const Tet& u = plan.made[k];
+          for (int f = 0; f < 4 && !found; ++f)
+            if (sorted(u[facet_of[f][0]], u[facet_of[f][1]], u[facet_of[f][2]]) == key) {
+              found = true;
+              across = ids[k];
+            }
+        }
+        assert(found);
+      }
+  }
+
+  // The tetrahedra around the edge (a, b) of cell c: ring_cells_[i] = (a, b, ring_[i],
+  // ring_[i+1]) positively oriented (indices modulo the ring's size). False when the edge is
+  // on the boundary, touches another region or has more than max_ring_size cells around it.
+  bool edge_ring(Id c, Id a, Id b) {
+    ring_.clear();
+    ring_cells_.clear();
+    const int ia = local(c, a), ib = local(c, b);
+    int others[2], count = 0;
+    for (int k = 0; k < 4; ++k)
+      if (k != ia && k != ib) others[count++] = k;
+    // (a, b, v_i, v_j) is positive when (ia, ib, i, j) is an even permutation of (0, 1, 2, 3).
+    const int perm[4] = {ia, ib, others[0], others[1]};
+    int inversions = 0;
+    for (int x = 0; x < 4; ++x)
+      for (int y = x + 1; y < 4; ++y) inversions += perm[x] > perm[y];
+    if (inversions % 2) std::swap(others[0], others[1]);
+    const int marker = m_.marker_of_cell(c);
+    Id at = c, pi = m_.cell2vert[4 * std::size_t(c) + others[0]],
+       pj = m_.cell2vert[4 * std::size_t(c) + others[1]];
+    for (;;) {
+      ring_.push_back(pi);
+      ring_cells_.push_back(at);
+      if (int(ring_.size()) > o_.max_ring_size) return false;
+      // The next cell shares the face (a, b, pj), the one opposite pi.
+      const Id next = n_[4 * std::size_t(at) + local(at, pi)];
+      if (next == no_id || m_.marker_of_cell(next) != marker) return false;
+      if (next == c) break;
+      Id pk = no_id;
+      for (int k = 0; k < 4; ++k) {
+        const Id w = m_.cell2vert[4 * std::size_t(next) + k];
+        if (w != a && w != b && w != pj) pk = w;
+      }
+      pi = pj, pj = pk, at = next;
+    }
+    assert(pj == ring_[0]);
+    return ring_.size() >= 3;
+  }
+
+  // Edge removal (Shewchuk 2002): among the triangulations of the ring around (a, b) (ring_,
+  // counter-clockwise seen from b), the one whose 2(n - 2) tetrahedra (each triangle with a
+  // and with b) have the largest smallest quality, by the dynamic program over the ring's
+  // sub-polygons; only results above `floor` are looked for (sub-polygons at or below it are
+  // cut off). Fills plan_ and returns its quality, -infinity when nothing beats `floor`.
+  double plan_edge_removal(Id a, Id b, double floor) {
+    const int n = int(ring_.size());
+    // best[i][j]: of the polygon ring_[i..j], the largest smallest quality; apex[i][j] the
+    // vertex k of the triangle (i, k, j) on its side ij that reaches it.
+    std::array<std::array<double, max_ring>, max_ring> best;
+    std::array<std::array<int, max_ring>, max_ring> apex;
+    std::array<std::array<std::array<double, 2>, max_ring>, max_ring * max_ring> tq;
+    for (int i = 0; i + 1 < n; ++i) best[i][i + 1] = infinity;
+    for (int gap = 2; gap < n; ++gap)
+      for (int i = 0; i + gap < n; ++i) {
+        const int j = i + gap;
+        best[i][j] = -infinity;
+        apex[i][j] = -1;
+        for (int k = i + 1; k < j; ++k) {
+          const double sub = std::min(best[i][k], best[k][j]);
+          if (!(sub > floor) || !(sub > best[i][j])) continue;
+          // Triangle (i, k, j) is counter-clockwise seen from b: (i, k, j, b) and (i, j, k, a).
+          const double qb = quality({ring_[i], ring_[k], ring_[j], b});
+          if (!(qb > floor) || !(qb > best[i][j])) continue;
+          const double qa = quality({ring_[i], ring_[j], ring_[k], a});
+          const double value = std::min({sub, qa, qb});
+          if (!(value > floor) || !(value > best[i][j])) continue;
+          best[i][j] = value;
+          apex[i][j] = k;
+          tq[i * max_ring + k][j] = {qb, qa};
+        }
+      }
+    const double result = best[0][n - 1];
+    if (!(result > floor)) return -infinity;
+    plan_.old.assign(ring_cells_.begin(), ring_cells_.end());
+    plan_.made.clear();
+    plan_.made_quality.clear();
+    plan_.quality = result;
+    plan_.ring = n;
+    // The triangles of the best triangulation, from the side (0, n - 1) inwards.
+    std::array<std::pair<int, int>, max_ring> todo;
+    int top = 0;
+    todo[top++] = {0, n - 1};
+    while (top > 0) {
+      const auto [i, j] = todo[--top];
+      if (j - i < 2) continue;
+      const int k = apex[i][j];
+      plan_.made.push_back({ring_[i], ring_[k], ring_[j], b});
+      plan_.made_quality.push_back(tq[i * max_ring + k][j][0]);
+      plan_.made.push_back({ring_[i], ring_[j], ring_[k], a});
+      plan_.made_quality.push_back(tq[i * max_ring + k][j][1]);
+      todo[top++] = {i, k};
+      todo[top++] = {k, j};
+    }
+    return result;
+  }
+
+  // The 2-3 swap of the face opposite vertex i of c: c = (f0, f1, f2, d), the cell beyond it
+  // (f0, f2, f1, e), made (e, d, f0, f1), (e, d, f1, f2), (e, d, f2, f0) around the new edge
+  // d-e. Fills plan_ and returns its quality, -infinity when nothing beats `floor`.
+  double plan_face_removal(Id c, int i, double floor) {
+    const Id other = n_[4 * std::size_t(c) + i];
+    if (other == no_id || m_.marker_of_cell(other) != m_.marker_of_cell(c)) return -infinity;
+    const Tet t = cell(c);
+    const Id d = t[i], f[3] = {t[facet_of[i][0]], t[facet_of[i][1]], t[facet_of[i][2]]};
+    Id apex = no_id;
+    for (int k = 0; k < 4; ++k) {
+      const Id w = m_.cell2vert[4 * std::size_t(other) + k];
+      if (w != f[0] && w != f[1] && w != f[2]) apex = w;
+    }
+    plan_.made.clear();
+    plan_.made_quality.clear();
+    double worst = infinity;
+    for (int k = 0; k < 3; ++k) {
+      const Tet u = {apex, d, f[k], f[(k + 1) % 3]};
+      const double qu = quality(u);
+      if (!(qu > floor)) return -infinity;
+      plan_.made.push_back(u);
+      plan_.made_quality.push_back(qu);
+      worst = std::min(worst, qu);
+    }
+    plan_.old = {c, other};
+    plan_.quality = worst;
+    plan_.ring = 0;
+    return worst;
+  }
+
+  // The best operation on the edges and faces of c that raises the smallest quality of what
+  // it touches by min_gain; made if its cells are all positive (exact). Returns whether one
+  // was made; the made cells' ids in `ids`.
+  bool improve_cell(Id c, std::vector<Id>& ids) {
+    best_.quality = -infinity;
+    const Tet t = cell(c);
+    for (int x = 0; x < 4; ++x)
+      for (int y = x + 1; y < 4; ++y) {
+        if (!edge_ring(c, t[x], t[y])) continue;
+        double old = infinity;
+        for (Id r : ring_cells_) old = std::min(old, q_[r]);
+        const double floor = std::max(old + o_.min_gain, best_.quality);
+        if (plan_edge_removal(t[x], t[y], floor) > floor) std::swap(best_, plan_);
+      }
+    for (int i = 0; i < 4; ++i) {
+      const Id other = n_[4 * std::size_t(c) + i];
+      if (other == no_id) continue;
+      const double floor = std::max(std::min(q_[c], q_[other]) + o_.min_gain, best_.quality);
+      if (plan_face_removal(c, i, floor) > floor) std::swap(best_, plan_);
+    }
+    if (best_.quality == -infinity) return false;
+    for (const Tet& u : best_.made)
+      if (!positive(u)) return false;
+    replace(best_, ids);
+    if (best_.ring == 0) {
+      ++stats_.swaps23;
+    } else if (best_.ring == 3) {
+      ++stats_.swaps32;
+    } else {
+      ++stats_.edge_removals;
+    }
+    return true;
+  }
+
+  // The cells below swap_below, worst first (a heap of (quality, id); an entry whose cell has
+  // changed since is skipped), each improved by the best operation on its edges and faces;
+  // the cells made go on the heap when below swap_below too. Returns the operations made.
+  std::size_t swap_round() {
+    using Entry = std::pair<double, Id>;
+    std::vector<Entry> heap;
+    for (Id c = 0; c < Id(q_.size()); ++c) {
+      if (removed_[c] || !(q_[c] < o_.swap_below)) continue;
+      const Id* v = &m_.cell2vert[4 * std::size_t(c)];
+      if (changed_[v[0]] || changed_[v[1]] || changed_[v[2]] || changed_[v[3]])
+        heap.push_back({q_[c], c});
+    }
+    std::fill(changed_.begin(), changed_.end(), 0);
+    std::make_heap(heap.begin(), heap.end(), std::greater<>());
+    std::vector<Id> ids;
+    std::size_t made = 0;
+    // Every operation raises the sorted qualities lexicographically, so this ends; the cap is
+    // a guard.
+    const std::size_t cap = 4 * q_.size() + 16;
+    while (!heap.empty() && made < cap) {
+      std::pop_heap(heap.begin(), heap.end(), std::greater<>());
+      const auto [quality, c] = heap.back();
+      heap.pop_back();
+      if (removed_[c] || q_[c] != quality) continue;
+      if (!improve_cell(c, ids)) continue;
+      ++made;
+      for (Id id : ids)
+        if (q_[id] < o_.swap_below) {
+          heap.push_back({q_[id], id});
+          std::push_heap(heap.begin(), heap.end(), std::greater<>());
+        }
+    }
+    return made;
+  }
+
+  // --- Smoothing -------------------------------------------------------------------------
+
+  // The star of each vertex (the cells around it) as CSR, of the cells not removed.
+  std::vector<Id> star_offsets_, star_cells_;
+  void build_stars() {
+    star_offsets_.assign(std::size_t(m_.num_verts()) + 1, 0);
+    for (Id c = 0; c < m_.num_cells(); ++c)
+      if (!removed_[c])
+        for (int k = 0; k < 4; ++k) ++star_offsets_[m_.cell2vert[4 * std::size_t(c) + k] + 1];
+    for (Id v = 0; v < m_.num_verts(); ++v) star_offsets_[v + 1] += star_offsets_[v];
+    star_cells_.resize(star_offsets_.back());
+    std::vector<Id> fill(star_offsets_.begin(), star_offsets_.end() - 1);
+    for (Id c = 0; c < m_.num_cells(); ++c)
+      if (!removed_[c])
+        for (int k = 0; k < 4; ++k) star_cells_[fill[m_.cell2vert[4 * std::size_t(c) + k]]++] = c;
+  }
+
+  // The star's qualities with v at x: their smallest and the sum of their inverses (infinity
+  // when one is not positive), into quality_at_ per star cell. Stops at the first at or
+  // below `floor` (the smallest is then -infinity).
+  std::vector<double> quality_at_, quality_moved_, quality_t1_;
+  std::pair<double, double> star_quality(Id v, const Vec& x, double floor = 0) {
+    m_.point(v) = x;
+    const Id first = star_offsets_[v], last = star_offsets_[v + 1];
+    quality_at_.resize(last - first);
+    double worst = infinity, inverse_sum = 0;
+    for (Id j = first; j < last; ++j) {
+      const double q = quality(cell(star_cells_[j]));
+      if (!(q > floor)) return {-infinity, infinity};
+      quality_at_[j - first] = q;
+      worst = std::min(worst, q);
+      inverse_sum += q > 0 ? 1 / q : infinity;
+    }
+    return {worst, inverse_sum};
+  }
+
+  // The descent direction of F = sum of 1/q over the star (T of each cell held at its
+  // centroid), in the metric of the star's first cell: -M^-1 grad F, M = T^T T. Also the mean
+  // metric length of the sides at v, into `length`.
+  Vec descent(Id v, double& length, Mat& t0) {
+    Vec minus_gradient = Vec::Zero();
+    t0 = Mat::Identity();
+    length = 0;
+    int sides = 0;
+    for (Id j = star_offsets_[v]; j < star_offsets_[v + 1]; ++j) {
+      const Id c = star_cells_[j];
+      const Tet t = cell(c);
+      const Vec x = 0.25 * (m_.point(t[0]) + m_.point(t[1]) + m_.point(t[2]) + m_.point(t[3]));
+      const Mat tm = field_.transformation(x, &where_[v]);
+      if (j == star_offsets_[v]) t0 = tm;
+      std::array<Vec, 4> y;
+      for (int k = 0; k < 4; ++k) y[k] = tm * m_.point(t[k]);
+      const int l = local(c, v);
+      const auto& f = facet_of[l];
+      const Vec volume_gradient = (y[f[1]] - y[f[0]]).cross(y[f[2]] - y[f[0]]);
+      const double six_volume = volume_gradient.dot(y[l] - y[f[0]]);
+      double sum_l2 = 0;
+      Vec sum_gradient = Vec::Zero();
+      for (int a = 0; a < 4; ++a)
+        for (int b = a + 1; b < 4; ++b) sum_l2 += (y[b] - y[a]).squaredNorm();
+      for (int k : f) {
+        sum_gradient += 2 * (y[l] - y[k]);
+        length += (y[l] - y[k]).norm();
+        ++sides;
+      }
+      if (!(six_volume > 0) || !(sum_l2 > 0)) continue;
+      const double c13 = cube_root(0.5 * six_volume);
+      const double q = 12 * c13 * c13 / sum_l2;
+      // grad ln q = (2/3) grad(6V) / 6V - grad(sum l^2) / sum l^2; grad(1/q) = -grad ln q / q.
+      const Vec log_gradient = (2.0 / 3.0) * volume_gradient / six_volume - sum_gradient / sum_l2;
+      minus_gradient += tm.transpose() * (log_gradient / q);
+    }
+    length = sides ? length / sides : 0;
+    // In the metric of t0: the step's metric length is |t0 d|.
+    const Mat inverse = t0.inverse();
+    return inverse * (inverse.transpose() * minus_gradient);
+  }
+
+  // Moves v to lower the sum of the inverse qualities of its star, its smallest quality
+  // rising by min_gain at least: the neighbours' centroid (the spring smoothing of 17.3.12)
+  // first, then line searches along the descent direction (a step of 0.1 of the sides'
+  // length, then the parabola's minimum through it). Returns whether v moved.
+  bool smooth_vertex(Id v) {
+    const Id first = star_offsets_[v], last = star_offsets_[v + 1];
+    if (first == last) return false;
+    const Vec start = m_.point(v);
+    double worst = infinity, inverse_sum = 0;
+    for (Id j = first; j < last; ++j) {
+      const double q = q_[star_cells_[j]];
+      worst = std::min(worst, q);
+      inverse_sum += q > 0 ? 1 / q : infinity;
+    }
+    Vec at = start;
+    bool moved = false;
+    const double start_sum = inverse_sum;
+    auto accept = [&](const Vec& x) {
+      const auto [w, f] = star_quality(v, x, worst + o_.min_gain);
+      if (!(w > worst + o_.min_gain) || !(f < inverse_sum)) return false;
+      worst = w, inverse_sum = f, at = x, moved = true;
+      quality_moved_.assign(quality_at_.begin(), quality_at_.end());
+      return true;
+    };
+    // The spring position: the centroid of the neighbours, each counted once per cell of the
+    // star it shares with v (so by the cells around its side with v).
+    Vec centroid = Vec::Zero();
+    for (Id j = first; j < last; ++j)
+      for (int k = 0; k < 4; ++k)
+        centroid += m_.point(m_.cell2vert[4 * std::size_t(star_cells_[j]) + k]);
+    centroid = (centroid - double(last - first) * start) / double(3 * (last - first));
+    accept(centroid);
+    m_.point(v) = at;
+    for (int step = 0; step < o_.smoothing_steps; ++step) {
+      double length = 0;
+      Mat t0;
+      const Vec d = descent(v, length, t0);
+      // The slope of F along d's direction, per metric unit: |t0 d| (d = -M^-1 grad F).
+      const double metric = (t0 * d).norm();
+      if (!(metric > 0) || !(length > 0)) break;
+      const Vec u = d / metric;  // one metric unit along the descent direction
+      const Vec origin = at;
+      // A first step of a tenth of the sides' length, halved while the star inverts.
+      double t1 = 0.1 * length;
+      std::pair<double, double> at_t1{-infinity, infinity};
+      for (int halve = 0; halve < 4 && at_t1.second == infinity; ++halve) {
+        if (halve > 0) t1 *= 0.5;
+        at_t1 = star_quality(v, origin + t1 * u);
+      }
+      if (at_t1.second == infinity) break;
+      const bool t1_better = at_t1.first > worst + o_.min_gain && at_t1.second < inverse_sum;
+      if (t1_better) quality_t1_.assign(quality_at_.begin(), quality_at_.end());
+      // Then the minimum of the parabola F(t) ~ F(0) - g t + h t^2 / 2 through F(t1).
+      const double g = metric;
+      const double h = 2 * (at_t1.second - inverse_sum + g * t1) / (t1 * t1);
+      bool better = false;
+      if (h > 0) {
+        const double tstar = std::clamp(g / h, 0.1 * t1, 4 * t1);
+        const double limit = t1_better ? std::min(inverse_sum, at_t1.second) : inverse_sum;
+        const auto [w, f] = star_quality(v, origin + tstar * u, worst + o_.min_gain);
+        if (w > worst + o_.min_gain && f < limit) {
+          worst = w, inverse_sum = f, at = origin + tstar * u, better = true;
+          quality_moved_.assign(quality_at_.begin(), quality_at_.end());
+        }
+      }
+      if (!better && t1_better) {
+        worst = at_t1.first, inverse_sum = at_t1.second, at = origin + t1 * u, better = true;
+        quality_moved_.swap(quality_t1_);
+      }
+      m_.point(v) = at;
+      if (!better) break;
+      moved = true;
+    }
+    m_.point(v) = at;
+    if (!moved) return false;
+    // Exact orientation of the star at the new place.
+    for (Id j = first; j < last; ++j)
+      if (!positive(cell(star_cells_[j]))) {
+        m_.point(v) = start;
+        return false;
+      }
+    // A move that lowers F by less than wake_gain (relative) does not make its neighbours
+    // look again: the later rounds then smooth only where something is still happening.
+    const bool wakes = inverse_sum < (1 - wake_gain) * start_sum;
+    for (Id j = first; j < last; ++j) {
+      q_[star_cells_[j]] = quality_moved_[j - first];
+      for (int k = 0; k < 4; ++k) {
+        const Id w = m_.cell2vert[4 * std::size_t(star_cells_[j]) + k];
+        changed_[w] = 1;
+        if (wakes) dirty_[w] = 1;
+      }
+    }
+    return true;
+  }
+
+  // Each free vertex, worst star first. Returns the vertices moved.
+  std::size_t smooth_round() {
+    build_stars();
+    std::vector<std::pair<double, Id>> order;
+    for (Id v = 0; v < m_.num_verts(); ++v) {
+      if (fixed_[v] || !dirty_[v] || star_offsets_[v] == star_offsets_[v + 1]) continue;
+      double worst = infinity;
+      for (Id j = star_offsets_[v]; j < star_offsets_[v + 1]; ++j)
+        worst = std::min(worst, q_[star_cells_[j]]);
+      order.push_back({worst, v});
+    }
+    std::sort(order.begin(), order.end());
+    std::size_t moves = 0;
+    for (const auto& [worst, v] : order) {
+      dirty_[v] = 0;
+      moves += smooth_vertex(v);
+    }
+    stats_.moves += moves;
+    return moves;
+  }
+
+  // Drops the removed cells, keeping the order of the others.
+  void compact() {
+    Id kept = 0;
+    for (Id c = 0; c < m_.num_cells(); ++c) {
+      if (removed_[c]) continue;
+      for (int k = 0; k < 4; ++k)
+        m_.cell2vert[4 * std::size_t(kept) + k] = m_.cell2vert[4 * std::size_t(c) + k];
+      if (!m_.cell_marker.empty()) m_.cell_marker[kept] = m_.cell_marker[c];
+      q_[kept] = q_[c];
+      ++kept;
+    }
+    m_.cell2vert.resize(4 * std::size_t(kept));
+    if (!m_.cell_marker.empty()) m_.cell_marker.resize(kept);
+    q_.resize(kept);
+    removed_.assign(kept, 0);
+    free_.clear();
+  }
+};
+
+}  // namespace
+
+Improve3Stats improve_mesh_3d(Mesh3& mesh, const SizeField<3>& field,
+                              const Improve3Options& options) {
+  if (mesh.num_cells() == 0) return {};
+  Improver improver(mesh, field, options);
+  return improver.run();
+}
+
+}  // namespace aftmesh

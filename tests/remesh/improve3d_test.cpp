@@ -1,0 +1,327 @@
+// Quality improvement of tetrahedral meshes (#8 point 4): hand-made configurations that a 3-2
+// swap, a 2-3 swap, an edge removal and a vertex move fix, and generated meshes (random closed
+// surfaces, isotropic, stretched and graded fields, several regions) that stay valid with the
+// same volume, boundary facets and boundary vertices, a minimum quality no lower and a mean
+// quality higher than before.
+#include <gtest/gtest.h>
+#include <aftmesh/core/predicates.hpp>
+#include <aftmesh/core/simplex.hpp>
+#include <aftmesh/core/topology.hpp>
+#include <aftmesh/core/validation.hpp>
+#include <aftmesh/remesh/aft3d.hpp>
+#include <aftmesh/remesh/improve3d.hpp>
+#include <aftmesh/remesh/quality.hpp>
+#include <aftmesh/remesh/surface3d.hpp>
+
+#include "random_surfaces.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <vector>
+
+namespace aftmesh {
+namespace {
+
+using test::RandomSurface;
+using Vec = Vector<3>;
+
+// A mesh of the given points and tetrahedra (each turned positive if it is not), its
+// boundary facets those of the cells.
+Mesh3 hand_made(const std::vector<Vec>& points, const std::vector<std::array<Id, 4>>& cells) {
+  Mesh3 m;
+  for (const Vec& p : points) m.add_vertex(p);
+  for (std::array<Id, 4> c : cells) {
+    if (predicates::orient3d(m.point_data(c[0]), m.point_data(c[1]), m.point_data(c[2]),
+                             m.point_data(c[3])) < 0)
+      std::swap(c[2], c[3]);
+    m.add_cell(c);
+  }
+  set_boundary_facets(m, 1);
+  return m;
+}
+
+// The cells' vertex sets, sorted: the mesh's tetrahedra independent of numbering.
+std::vector<std::array<Id, 4>> cell_sets(const Mesh3& m) {
+  std::vector<std::array<Id, 4>> sets;
+  for (Id c = 0; c < m.num_cells(); ++c) {
+    std::array<Id, 4> v{m.cell(c)[0], m.cell(c)[1], m.cell(c)[2], m.cell(c)[3]};
+    std::sort(v.begin(), v.end());
+    sets.push_back(v);
+  }
+  std::sort(sets.begin(), sets.end());
+  return sets;
+}
+
+// Improves `mesh` and checks what never changes: valid, same volume (1e-12), same boundary
+// facets and markers, boundary vertices where they were, the statistics those of
+// quality_report, the minimum not lower and the mean higher.
+Improve3Stats improve_and_check(Mesh3& mesh, const SizeField<3>& field,
+                                const Improve3Options& options = {}) {
+  const Mesh3 before = mesh;
+  const QualityReport q0 = quality_report(before, field);
+  const Improve3Stats stats = improve_mesh_3d(mesh, field, options);
+  CheckOptions check;
+  check.expected_measure = check_mesh(before).cell_measure;
+  check.measure_tolerance = 1e-12;
+  const MeshCheck result = check_mesh(mesh, check);
+  EXPECT_TRUE(result.ok()) << result.summary();
+  EXPECT_EQ(mesh.facet2vert, before.facet2vert);
+  EXPECT_EQ(mesh.facet_marker, before.facet_marker);
+  EXPECT_EQ(mesh.num_verts(), before.num_verts());
+  std::size_t moved = 0;
+  for (Id v : mesh.facet2vert) moved += mesh.point(v) != before.point(v);
+  EXPECT_EQ(moved, 0u) << "boundary vertices moved";
+  const QualityReport q1 = quality_report(mesh, field);
+  EXPECT_NEAR(stats.min_quality_before, q0.min_quality, 1e-9);
+  EXPECT_NEAR(stats.mean_quality_before, q0.mean_quality, 1e-9);
+  EXPECT_NEAR(stats.min_quality_after, q1.min_quality, 1e-9);
+  EXPECT_NEAR(stats.mean_quality_after, q1.mean_quality, 1e-9);
+  EXPECT_GE(q1.min_quality, q0.min_quality);
+  return stats;
+}
+
+const ConstantSizeField<3> unit(MeshParameters<3>::isotropic(1.0));
+
+// An equilateral triangle of circumradius 1 in the plane z = 0.
+std::vector<Vec> triangle() {
+  const double third = 2 * std::numbers::pi / 3;
+  return {Vec(1, 0, 0), Vec(std::cos(third), std::sin(third), 0),
+          Vec(std::cos(2 * third), std::sin(2 * third), 0)};
+}
+
+// Two regular tetrahedra on the triangle, split into the three around the edge between their
+// apexes (each of mean ratio 0.597): the 3-2 swap gives the two back.
+TEST(Improve3d, ThreeTetrahedraAroundAnEdgeBecomeTwo) {
+  std::vector<Vec> p = triangle();
+  p.push_back(Vec(0, 0, -std::sqrt(2.0)));  // 3
+  p.push_back(Vec(0, 0, std::sqrt(2.0)));   // 4
+  Mesh3 mesh = hand_made(p, {{3, 4, 0, 1}, {3, 4, 1, 2}, {3, 4, 2, 0}});
+  const Improve3Stats stats = improve_and_check(mesh, unit);
+  EXPECT_EQ(stats.swaps32, 1u);
+  EXPECT_EQ(stats.swaps23 + stats.edge_removals, 0u);
+  EXPECT_EQ(cell_sets(mesh), (std::vector<std::array<Id, 4>>{{0, 1, 2, 3}, {0, 1, 2, 4}}));
+  EXPECT_NEAR(stats.min_quality_before, 0.597, 1e-3);
+  EXPECT_NEAR(stats.min_quality_after, 1.0, 1e-12);
+  // Nothing is left to do.
+  const Mesh3 done = mesh;
+  const Improve3Stats again = improve_mesh_3d(mesh, unit);
+  EXPECT_EQ(again.swaps23 + again.swaps32 + again.edge_removals + again.moves, 0u);
+  EXPECT_EQ(mesh.cell2vert, done.cell2vert);
+}
+
+// Two flat tetrahedra on the triangle, apexes at heights +-0.2 (mean ratio 0.403): the three
+// around the edge between the apexes are better (0.509), so the 2-3 swap makes them.
+TEST(Improve3d, TwoFlatTetrahedraOnAFaceBecomeThree) {
+  std::vector<Vec> p = triangle();
+  p.push_back(Vec(0, 0, 0.2));   // 3
+  p.push_back(Vec(0, 0, -0.2));  // 4
+  Mesh3 mesh = hand_made(p, {{0, 1, 2, 3}, {0, 1, 2, 4}});
+  const Improve3Stats stats = improve_and_check(mesh, unit);
+  EXPECT_EQ(stats.swaps23, 1u);
+  EXPECT_EQ(cell_sets(mesh),
+            (std::vector<std::array<Id, 4>>{{0, 1, 3, 4}, {0, 2, 3, 4}, {1, 2, 3, 4}}));
+  EXPECT_NEAR(stats.min_quality_before, 0.403, 1e-3);
+  EXPECT_NEAR(stats.min_quality_after, 0.509, 1e-3);
+  EXPECT_GT(stats.mean_quality_after, stats.mean_quality_before);
+}
+
+// The octahedron with vertices +-x, +-y, +-z, its equator pushed into a sliver: A, B at
+// z = -0.01 and C, D at z = +0.01 make the tetrahedron ABCD (edges AB and CD cross when seen
+// from above) of mean ratio 0.06, between the two tetrahedra below AB and the two above CD.
+// Removing AB (three tetrahedra around it) or CD leaves four good tetrahedra.
+TEST(Improve3d, ASliverInAnOctahedronIsRemoved) {
+  const double d = 0.01;
+  Mesh3 mesh = hand_made(
+      {Vec(-1, 0, -d), Vec(1, 0, -d), Vec(0, -1, d), Vec(0, 1, d), Vec(0, 0, 1), Vec(0, 0, -1)},
+      {{0, 1, 2, 3}, {5, 0, 1, 2}, {5, 0, 1, 3}, {4, 0, 2, 3}, {4, 1, 2, 3}});
+  const Improve3Stats stats = improve_and_check(mesh, unit);
+  EXPECT_LT(stats.min_quality_before, 0.1);
+  EXPECT_EQ(stats.swaps32, 1u);
+  EXPECT_EQ(mesh.num_cells(), 4u);
+  const auto sets = cell_sets(mesh);
+  EXPECT_EQ(std::count(sets.begin(), sets.end(), std::array<Id, 4>{0, 1, 2, 3}), 0);
+  EXPECT_GT(stats.min_quality_after, 0.8);
+}
+
+// The octahedron cut into eight tetrahedra at an interior vertex put off centre: smoothing
+// alone (no swaps) moves it back towards the centre.
+TEST(Improve3d, AnInteriorVertexMovesTowardsTheCentre) {
+  Mesh3 mesh = hand_made({Vec(1, 0, 0), Vec(-1, 0, 0), Vec(0, 1, 0), Vec(0, -1, 0), Vec(0, 0, 1),
+                          Vec(0, 0, -1), Vec(0.3, -0.2, 0.25)},
+                         {{6, 0, 2, 4},
+                          {6, 2, 1, 4},
+                          {6, 1, 3, 4},
+                          {6, 3, 0, 4},
+                          {6, 0, 2, 5},
+                          {6, 2, 1, 5},
+                          {6, 1, 3, 5},
+                          {6, 3, 0, 5}});
+  Improve3Options options;
+  options.swaps = false;
+  const Vec start = mesh.point(6);
+  const Improve3Stats stats = improve_and_check(mesh, unit, options);
+  EXPECT_GE(stats.moves, 1u);
+  EXPECT_LT(mesh.point(6).norm(), 0.2 * start.norm());
+  EXPECT_GT(stats.min_quality_after, stats.min_quality_before + 0.2);
+  EXPECT_GT(stats.mean_quality_after, stats.mean_quality_before);
+}
+
+Mesh3 generate(const RandomSurface& r, const SizeField<3>& field) {
+  const ClosedSurface s = check_closed_surface(r.surface, r.description);
+  Aft3Result result = advance_front_3d(Front3::from(s), field);
+  EXPECT_EQ(result.status, Aft3Result::Status::done) << result.message;
+  return std::move(result.mesh);
+}
+
+// The generated mesh of random surface `seed` at its spacing, made once (the generator takes
+// most of this file's time): 1000-7000 tetrahedra for the seeds used here.
+const Mesh3& generated(int seed) {
+  static std::map<int, Mesh3> meshes;
+  if (auto it = meshes.find(seed); it != meshes.end()) return it->second;
+  const RandomSurface r = test::random_closed_surface(seed);
+  return meshes[seed] = generate(r, ConstantSizeField<3>(MeshParameters<3>::isotropic(r.spacing)));
+}
+
+// Generated meshes: the slivers the front leaves are gone and the mean rises.
+TEST(Improve3d, GeneratedMeshesOfRandomSurfaces) {
+  for (int seed : {1, 2, 3, 5}) {  // boxes with and without cavities, a star polyhedron
+    const RandomSurface r = test::random_closed_surface(seed);
+    SCOPED_TRACE(r.description);
+    const ConstantSizeField<3> field(MeshParameters<3>::isotropic(r.spacing));
+    Mesh3 mesh = generated(seed);
+    const Improve3Stats stats = improve_and_check(mesh, field);
+    EXPECT_GT(stats.mean_quality_after, stats.mean_quality_before + 0.01);
+    EXPECT_GT(stats.swaps23 + stats.swaps32 + stats.edge_removals, 0u);
+    EXPECT_GT(stats.moves, 0u);
+    // Bands, not exact values: the generator leaves slivers, the improvement removes them.
+    const QualityReport after = quality_report(mesh, field);
+    EXPECT_GT(after.min_angle, 10.0);
+    EXPECT_GT(after.mean_quality, 0.84);
+  }
+}
+
+// In a field stretched 5:1 the quality is measured in the metric: a star polyhedron
+// stretched the same way improves as the isotropic one does.
+TEST(Improve3d, StretchedFiveToOne) {
+  RandomSurface r = test::random_closed_surface(2);
+  for (std::size_t i = 0; i < r.surface.coords.size(); i += 3) r.surface.coords[i] *= 5;
+  MeshParameters<3> p;
+  p.directions = Matrix<3>::Identity();
+  p.spacings = Vector<3>(r.spacing, r.spacing, 5 * r.spacing);
+  p.directions.col(0) = Vector<3>(0, 0, 1);
+  p.directions.col(2) = Vector<3>(1, 0, 0);
+  const ConstantSizeField<3> field(p);
+  Mesh3 mesh = generate(r, field);
+  const Improve3Stats stats = improve_and_check(mesh, field);
+  EXPECT_GT(stats.mean_quality_after, stats.mean_quality_before + 0.01);
+  EXPECT_GT(quality_report(mesh, field).min_angle, 10.0);
+  // In physical space the cells are stretched: Euclidean qualities are poor, the metric's good.
+  EXPECT_LT(quality_report(mesh).mean_quality, 0.6);
+}
+
+TEST(Improve3d, GradedByAPointSource) {
+  const RandomSurface r = test::random_closed_surface(4);
+  Source<3> source;
+  source.points = {Vector<3>(r.surface.coords[0], r.surface.coords[1], r.surface.coords[2])};
+  source.delta1 = {0.5 * r.spacing};
+  source.doubling_distance = {2 * r.spacing};
+  source.core_radius = {r.spacing};
+  const SourcedSizeField<3> field(
+      std::make_shared<ConstantSizeField<3>>(MeshParameters<3>::isotropic(r.spacing)), {source});
+  Mesh3 mesh = generate(r, field);
+  const Improve3Stats stats = improve_and_check(mesh, field);
+  EXPECT_GT(stats.mean_quality_after, stats.mean_quality_before + 0.01);
+}
+
+// Two regions (cells marked by the side of a plane their centroid is on): no cell changes
+// region, each region's volume and the faces between them stay, their vertices do not move.
+TEST(Improve3d, RegionsKeepTheirVolumesAndInterfaces) {
+  const RandomSurface r = test::random_closed_surface(5);
+  const ConstantSizeField<3> field(MeshParameters<3>::isotropic(r.spacing));
+  Mesh3 mesh = generated(5);
+  double mid = 0;
+  for (Id v = 0; v < mesh.num_verts(); ++v) mid += mesh.point(v).x();
+  mid /= mesh.num_verts();
+  mesh.cell_marker.assign(mesh.num_cells(), 1);
+  for (Id c = 0; c < mesh.num_cells(); ++c) {
+    double x = 0;
+    for (Id v : mesh.cell(c)) x += 0.25 * mesh.point(v).x();
+    if (x > mid) mesh.cell_marker[c] = 2;
+  }
+  // Each region's volume, and the faces between the regions (sorted vertex ids).
+  auto regions = [](const Mesh3& m) {
+    std::map<int, double> volume;
+    for (Id c = 0; c < m.num_cells(); ++c) {
+      const auto v = m.cell(c);
+      volume[m.cell_marker[c]] += signed_measure<3>(
+          {m.point_data(v[0]), m.point_data(v[1]), m.point_data(v[2]), m.point_data(v[3])});
+    }
+    return volume;
+  };
+  auto interfaces = [](const Mesh3& m) {
+    const std::vector<Id> n = cell_neighbours(m);
+    std::vector<std::array<Id, 3>> faces;
+    for (Id c = 0; c < m.num_cells(); ++c)
+      for (int i = 0; i < 4; ++i)
+        if (const Id d = n[4 * c + i]; d != no_id && m.cell_marker[d] != m.cell_marker[c]) {
+          std::array<Id, 3> f;
+          for (int k = 0; k < 3; ++k) f[k] = m.cell(c)[SimplexNumbering<3>::facet[i][k]];
+          std::sort(f.begin(), f.end());
+          faces.push_back(f);
+        }
+    std::sort(faces.begin(), faces.end());
+    return faces;
+  };
+  const auto volume0 = regions(mesh);
+  const auto faces0 = interfaces(mesh);
+  ASSERT_FALSE(faces0.empty());
+  const Mesh3 before = mesh;
+  const Improve3Stats stats = improve_and_check(mesh, field);
+  EXPECT_GT(stats.swaps23 + stats.swaps32 + stats.edge_removals, 0u);
+  ASSERT_EQ(mesh.cell_marker.size(), std::size_t(mesh.num_cells()));
+  const auto volume1 = regions(mesh);
+  for (const auto& [marker, volume] : volume0)
+    EXPECT_NEAR(volume1.at(marker), volume, 1e-12 * volume) << "region " << marker;
+  EXPECT_EQ(interfaces(mesh), faces0);
+  std::size_t moved = 0;
+  for (const auto& f : faces0)
+    for (Id v : f) moved += mesh.point(v) != before.point(v);
+  EXPECT_EQ(moved, 0u);
+}
+
+TEST(Improve3d, SameInputSameResult) {
+  const RandomSurface r = test::random_closed_surface(3);
+  const ConstantSizeField<3> field(MeshParameters<3>::isotropic(r.spacing));
+  Mesh3 a = generated(3);
+  Mesh3 b = a;
+  improve_mesh_3d(a, field);
+  improve_mesh_3d(b, field);
+  EXPECT_EQ(a.coords, b.coords);
+  EXPECT_EQ(a.cell2vert, b.cell2vert);
+}
+
+// Without anything to act on: no cells, or every operation switched off.
+TEST(Improve3d, NothingToDo) {
+  Mesh3 empty;
+  const Improve3Stats none = improve_mesh_3d(empty, unit);
+  EXPECT_EQ(none.swaps23 + none.swaps32 + none.edge_removals + none.moves, 0u);
+  const RandomSurface r = test::random_closed_surface(2);
+  const ConstantSizeField<3> field(MeshParameters<3>::isotropic(r.spacing));
+  Mesh3 mesh = generated(2);
+  const Mesh3 before = mesh;
+  Improve3Options off;
+  off.swaps = false;
+  off.smoothing = false;
+  const Improve3Stats stats = improve_mesh_3d(mesh, field, off);
+  EXPECT_EQ(stats.swaps23 + stats.swaps32 + stats.edge_removals + stats.moves, 0u);
+  EXPECT_EQ(mesh.cell2vert, before.cell2vert);
+  EXPECT_EQ(mesh.coords, before.coords);
+  EXPECT_EQ(stats.min_quality_after, stats.min_quality_before);
+}
+
+}  // namespace
+}  // namespace aftmesh
