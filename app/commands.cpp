@@ -100,7 +100,7 @@ std::shared_ptr<const SizeField<Dim>> metric_from_json(const nlohmann::json& spe
 
 void add_mesh_command(CLI::App& app, Run& run) {
   struct Options {
-    std::string domain, output;
+    std::string domain, output, control;
     double size = 0;
     double max_elements = MeshLimits{}.max_triangles;
     bool timings = false;
@@ -118,6 +118,11 @@ void add_mesh_command(CLI::App& app, Run& run) {
                   "Override the spacing with a uniform isotropic size H (surfaces: without it "
                   "the sizes grow inward from the boundary triangles')")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--control", o->control,
+                  "Mesh control file (docs/mesh_control.md): the spacing as a constant or a "
+                  "background mesh, with sources; for a surface, sources alone refine the sizes "
+                  "grown from the boundary")
+      ->excludes("--size");
   cmd->add_option("--max-elements", o->max_elements,
                   "Refuse a size field that asks for more elements than this (default 5e7)")
       ->check(CLI::PositiveNumber);
@@ -129,7 +134,8 @@ void add_mesh_command(CLI::App& app, Run& run) {
       std::transform(extension.begin(), extension.end(), extension.begin(),
                      [](unsigned char c) { return char(std::tolower(c)); });
       if (extension != ".json")
-        return mesh_surface({o->domain, o->output, o->size, o->max_elements, o->timings});
+        return mesh_surface(
+            {o->domain, o->output, o->control, o->size, o->max_elements, o->timings});
       using Clock = std::chrono::steady_clock;
       struct Lap {
         std::string stage;
@@ -154,6 +160,7 @@ void add_mesh_command(CLI::App& app, Run& run) {
       std::shared_ptr<const SizeField<2>> field = domain.spacing;
       if (o->size > 0)
         field = std::make_shared<ConstantSizeField<2>>(MeshParameters<2>::isotropic(o->size));
+      if (!o->control.empty()) field = read_size_field<2>(o->control);
       Boundary2 boundary;
       {
         Progress progress("discretizing the boundary");

@@ -3,6 +3,7 @@
 
 #include <aftmesh/core/error.hpp>
 #include <aftmesh/core/validation.hpp>
+#include <aftmesh/metric/mesh_control.hpp>
 #include <aftmesh/remesh/aft3d.hpp>
 #include <aftmesh/remesh/curve.hpp>
 #include <aftmesh/remesh/improve3d.hpp>
@@ -51,6 +52,20 @@ int mesh_surface(const MeshSurfaceOptions& o) {
   std::shared_ptr<const SizeField<3>> field;
   if (o.size > 0) {
     field = std::make_shared<ConstantSizeField<3>>(MeshParameters<3>::isotropic(o.size));
+  } else if (!o.control.empty()) {
+    nlohmann::json spec = read_json_file(o.control);
+    if (spec.is_object() && !spec.contains("constant") && !spec.contains("background") &&
+        spec.contains("sources")) {
+      // Sources alone refine the sizes grown from the boundary.
+      spec["constant"] = {{"spacing", 1e300}};
+      const auto sourced = std::dynamic_pointer_cast<const SourcedSizeField<3>>(
+          size_field_from_json<3>(spec, o.control));
+      if (!sourced) throw InputError(o.control, "sources", "no source could be read");
+      field =
+          std::make_shared<SourcedSizeField<3>>(boundary_size_field(surface), sourced->sources());
+    } else {
+      field = size_field_from_json<3>(spec, o.control);
+    }
   } else {
     field = boundary_size_field(surface);
   }

@@ -7,7 +7,8 @@ namespace aftmesh::cli {
 
 struct MeshSurfaceOptions {
   std::string surface, output;
-  double size = 0;  // 0: sizes grow inward from the boundary triangles' (boundary_size_field)
+  std::string control;  // a mesh control file (docs/mesh_control.md), or empty
+  double size = 0;      // 0: sizes grow inward from the boundary triangles' (boundary_size_field)
   double max_elements = 5e7;
   bool timings = false;
 };

@@ -125,6 +125,42 @@ TEST(Cli, MeshOfASurfaceChecksItFirst) {
   EXPECT_NE(r.out.find("tetrahedra, 1320 boundary faces"), std::string::npos) << r.out;
 }
 
+// A mesh control file for a surface (#8 point 6): sources alone refine the sizes grown from
+// the boundary (more tetrahedra than without them, still valid); a constant with a line
+// source sets the spacing; --size and --control exclude each other.
+TEST(Cli, MeshOfASurfaceWithAControlFile) {
+  const std::string sources = temp("sources.json"), line = temp("line.json");
+  std::ofstream(sources) << R"({"dimension": 3, "sources": [{"type": "point", "points": )"
+                            R"([[0.5, 0.5, 0.5]], "delta1": 0.03, "D": 0.2, "xc": 0.05}]})";
+  std::ofstream(line) << R"({"dimension": 3, "constant": {"spacing": 0.1}, "sources": )"
+                         R"([{"type": "line", "points": [[0.2, 0.5, 0.5], [0.8, 0.5, 0.5]], )"
+                         R"("delta1": 0.04, "D": 0.3, "xc": 0}]})";
+  auto tetrahedra = [](const Result& r) {
+    unsigned long v = 0, t = 0;
+    const std::size_t at = r.out.rfind(": ", r.out.find(" vertices, "));
+    if (at == std::string::npos ||
+        std::sscanf(r.out.c_str() + at + 2, "%lu vertices, %lu tetrahedra", &v, &t) != 2)
+      return 0ul;
+    return t;
+  };
+  const Result plain = run("mesh " AFTMESH_CASES "/cube/surface.mesh -o " + temp("plain.mesh"));
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  const Result refined = run("mesh " AFTMESH_CASES "/cube/surface.mesh --control " + sources +
+                             " -o " + temp("refined.mesh"));
+  ASSERT_EQ(refined.code, 0) << refined.err;
+  EXPECT_GT(tetrahedra(refined), 2 * tetrahedra(plain)) << plain.out << refined.out;
+  Result r = run("quality " + temp("refined.mesh"));
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  r = run("mesh " AFTMESH_CASES "/cube/surface.mesh --control " + line + " -o " +
+          temp("line.mesh"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  r = run("quality " + temp("line.mesh") + " --metric " + line);
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  r = run("mesh " AFTMESH_CASES "/cube/surface.mesh --size 0.1 --control " + line + " -o " +
+          temp("never.mesh"));
+  EXPECT_EQ(r.code, 2);
+}
+
 // Nothing lost (#11): a run killed while it writes leaves the user's previous file exactly as
 // it was. The tool writes to ".NAME.tmpPID" beside the target and renames it at the end; the
 // test waits until that temporary holds data, kills the run there, and checks the target.
