@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -69,25 +70,51 @@ int mesh_surface(const MeshSurfaceOptions& o) {
   } else {
     field = boundary_size_field(surface);
   }
-  // The predicted count: the volume over that of the regular tetrahedron of the spacing at the
-  // surface's vertices (an estimate; the generator stops at 4 times the limit).
+  // What the field asks for, on a 16^3 lattice over the surface's box (the volume's own
+  // points are not known before meshing): the predicted count is the volume over the mean
+  // volume of the regular tetrahedron of the spacing (an estimate; the generator stops at 4
+  // times the limit).
+  std::vector<Vector<3>> lattice;
   {
+    Vector<3> lo = Vector<3>::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const auto& f : surface.faces)
+      for (Id v : f) {
+        const Vector<3> x(surface.coords[3 * std::size_t(v)],
+                          surface.coords[3 * std::size_t(v) + 1],
+                          surface.coords[3 * std::size_t(v) + 2]);
+        lo = lo.cwiseMin(x);
+        hi = hi.cwiseMax(x);
+      }
+    for (int i = 0; i < 16; ++i)
+      for (int j = 0; j < 16; ++j)
+        for (int k = 0; k < 16; ++k)
+          lattice.push_back(
+              lo + Vector<3>((i + 0.5) / 16, (j + 0.5) / 16, (k + 0.5) / 16).cwiseProduct(hi - lo));
+  }
+  auto predicted = [&](const SizeField<3>& f) {
     double density = 0;
-    const std::size_t n = surface.coords.size() / 3;
-    const std::size_t stride = std::max<std::size_t>(1, n / 4096);
-    std::size_t samples = 0;
-    for (std::size_t i = 0; i < n; i += stride, ++samples) {
-      const Vector<3> x(surface.coords[3 * i], surface.coords[3 * i + 1],
-                        surface.coords[3 * i + 2]);
-      density += std::abs(field->transformation(x).determinant());
-    }
-    const double predicted = surface.volume * density / double(std::max<std::size_t>(samples, 1)) /
-                             (1 / (6 * std::sqrt(2.0)));
-    if (!(predicted <= o.max_elements))
-      throw InputError(o.surface, "",
-                       "the size field asks for about " + format_count(predicted) +
-                           " tetrahedra, more than the limit of " + format_count(o.max_elements) +
-                           " (check the spacing's units; --max-elements N raises the limit)");
+    for (const Vector<3>& x : lattice) density += std::abs(f.transformation(x).determinant());
+    return surface.volume * density / double(lattice.size()) * (6 * std::sqrt(2.0));
+  };
+  const double asked = predicted(*field);
+  if (!(asked <= o.max_elements))
+    throw InputError(o.surface, "",
+                     "the size field asks for about " + format_count(asked) +
+                         " tetrahedra, more than the limit of " + format_count(o.max_elements) +
+                         " (check the spacing's units; --max-elements N raises the limit)");
+  // The surface is the front the generator starts from: the field is bounded by the surface's
+  // own sizes, grown and shrunk inward at 0.2 per unit length (see bounded_by_boundary). Said
+  // when it changes the count by more than a quarter.
+  if (o.size > 0 || !o.control.empty()) {
+    field = bounded_by_boundary(surface, field);
+    const double bounded = predicted(*field);
+    if (bounded > 1.25 * asked || bounded < 0.8 * asked)
+      std::fprintf(stderr,
+                   "aftmesh: warning: %s: the spacing asked for does not fit the surface's "
+                   "triangles; bounded by their sizes near the surface (growing or shrinking "
+                   "0.2 per unit length inward), it asks for about %s tetrahedra instead of %s "
+                   "(docs/mesh3d.md)\n",
+                   o.surface.c_str(), format_count(bounded).c_str(), format_count(asked).c_str());
   }
   Aft3Result result;
   {

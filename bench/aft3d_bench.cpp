@@ -1,6 +1,7 @@
 // Generation time of the 3D advancing front against the number of tetrahedra NE (17.3.14,
-// Figure 17.21: the unit cube, "NE log NE"), single thread, at NE of about 10^4 to 5·10^6
-// (--max-ne), split into the phases of `aftmesh mesh SURFACE --size H`:
+// Figure 17.21: the unit cube, "NE log NE"), single thread, at NE of about 10^4 to 2·10^6
+// (--max-ne, up to which the spacing halves the cell volume step by step), split into the phases of
+// `aftmesh mesh SURFACE --size H`:
 //
 //   surface   the cube's surface at spacing H: the unit square meshed by the 2D generator and
 //             improved (#4), copied onto the six sides (not timed in the totals)
@@ -150,6 +151,7 @@ int main(int argc, char** argv) {
   app.add_flag("--quick", quick, "Up to about 10^5 tetrahedra");
   app.add_option("--max-ne", max_ne, "Largest mesh, in tetrahedra (default 2e6)");
   CLI11_PARSE(app, argc, argv);
+  max_ne = std::max(max_ne, 7.0e3);  // at least the first run
   bench::keep_freed_memory();
   if (quick) max_ne = 1.2e5;
   std::vector<Run> runs;

@@ -28,8 +28,10 @@
 //    advances again from there ("re-fronting"), over a ball that grows with each round.
 #include <aftmesh/core/adt.hpp>
 #include <aftmesh/core/bucket_grid.hpp>
+#include <aftmesh/core/error.hpp>
 #include <aftmesh/core/predicates.hpp>
 #include <aftmesh/core/simplex.hpp>
+#include <aftmesh/metric/sources.hpp>
 #include <aftmesh/remesh/aft3d.hpp>
 #include <aftmesh/remesh/quality.hpp>
 #include <aftmesh/remesh/surface3d.hpp>
@@ -71,28 +73,6 @@ double ideal_distance(double mean_side) {
   return std::clamp(1.0, 0.7 * mean_side, 1.5 * mean_side);
 }
 
-// The closest point to p on triangle (a, b, c) (Ericson, Real-Time Collision Detection, 5.1.5).
-Vec closest_on_triangle(const Vec& p, const Vec& a, const Vec& b, const Vec& c) {
-  const Vec ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Vec bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
-  const Vec cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
-    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
-  const double denom = 1 / (va + vb + vc);
-  return a + ab * (vb * denom) + ac * (vc * denom);
-}
-
 std::uint64_t edge_key(Id a, Id b) {
   if (a > b) std::swap(a, b);
   return (std::uint64_t(a) << 32) | b;
@@ -102,7 +82,7 @@ std::uint64_t edge_key(Id a, Id b) {
 struct Entry {
   double key;
   Id face;
-  std::uint32_t stamp;
+  std::uint64_t stamp;
   bool operator>(const Entry& o) const { return key > o.key || (key == o.key && stamp > o.stamp); }
 };
 
@@ -175,7 +155,7 @@ class Generator {
     Id behind = no_id;  // 4 c + i: the face is face i of tetrahedron c (no_id: the boundary)
     int attempts = 0;
     bool alive = true;
-    std::uint32_t stamp = 0;
+    std::uint64_t stamp = 0;
   };
   struct Edge {
     Id a, b;
@@ -383,8 +363,8 @@ class Generator {
     else
       p = px, q = py;
     if (predicates::orient3d(ps.data(), p.data(), q.data(), po.data()) != 0) return false;
-    // A point off the plane: the planes through s-p and s-q and it cut the triangle's plane
-    // along those lines, exactly (every point involved is exact).
+    // A point off the plane (rounded, but off it): the planes through s-p and s-q and it cut
+    // the triangle's plane exactly along those lines, so the signs below are exact.
     const Vec n = (p - ps).cross(q - ps);
     const Vec lift = ps + n / n.norm() * (p - ps).norm();
     using predicates::orient3d;
@@ -462,7 +442,8 @@ class Generator {
       if (near || g == f) return;
       const auto& w = faces_[g].v;
       const Vec x = t * (point(w[0]) - m), y = t * (point(w[1]) - m), z = t * (point(w[2]) - m);
-      near = (closest_on_triangle(c, x, y, z) - c).norm() < spacing;
+      const std::array<double, 3> w3 = closest_on_triangle<3>(c, x, y, z);  // sources.hpp
+      near = (w3[0] * x + w3[1] * y + w3[2] * z - c).norm() < spacing;
     });
     return near;
   }
@@ -573,28 +554,30 @@ class Generator {
   // side of each of its faces (P in its kernel: the cavity is star-shaped from P) is closed
   // by the tetrahedra joining each face to P, each checked as any other (step 5). P is sought
   // by raising the smallest distance to the faces' planes (a subgradient ascent from the
-  // centroid), which ends near the centre of the kernel. Returns whether any cavity closed.
+  // centroid), keeping the point of largest clearance seen. Returns whether any cavity closed.
   bool close_cavities() {
     constexpr std::size_t max_cavity = 400;
-    std::vector<Id> component(faces_.size(), no_id);
-    bool closed = false;
+    // Every group whole, before any is closed (closing one adds and frees faces).
+    std::vector<char> seen(faces_.size(), 0);
+    std::vector<std::vector<Id>> cavities;
     for (Id start = 0; start < faces_.size(); ++start) {
-      if (!faces_[start].alive || component[start] != no_id) continue;
+      if (!faces_[start].alive || seen[start]) continue;
       std::vector<Id> cavity{start};
-      component[start] = start;
-      for (std::size_t i = 0; i < cavity.size() && cavity.size() <= max_cavity; ++i)
+      seen[start] = 1;
+      for (std::size_t i = 0; i < cavity.size(); ++i)
         for (Id v : faces_[cavity[i]].v)
           for (Id g = first_face_[v]; g != no_id;) {
             const Face& face = faces_[g];
-            if (component[g] == no_id) {
-              component[g] = start;
+            if (!seen[g]) {
+              seen[g] = 1;
               cavity.push_back(g);
             }
             g = face.next[face.v[0] == v ? 0 : face.v[1] == v ? 1 : 2];
           }
-      if (cavity.size() > max_cavity || cavity.size() < 4) continue;
-      closed = close_cavity(cavity) || closed;
+      if (cavity.size() <= max_cavity && cavity.size() >= 4) cavities.push_back(std::move(cavity));
     }
+    bool closed = false;
+    for (const std::vector<Id>& cavity : cavities) closed = close_cavity(cavity) || closed;
     return closed;
   }
 
@@ -614,6 +597,8 @@ class Generator {
       size = std::max({size, (b - a).norm(), (c - b).norm(), (a - c).norm()});
     }
     p /= double(cavity.size());
+    Vec best = p;
+    double best_clearance = -std::numeric_limits<double>::infinity();
     for (int iteration = 0; iteration < 400; ++iteration) {
       std::size_t worst = 0;
       double smallest = std::numeric_limits<double>::infinity();
@@ -621,9 +606,11 @@ class Generator {
         const double d = normals[i].dot(p - anchors[i]);
         if (d < smallest) smallest = d, worst = i;
       }
+      if (smallest > best_clearance) best_clearance = smallest, best = p;
       if (smallest > 0.2 * size) break;
       p += 0.02 * size * normals[worst];
     }
+    p = best;
     for (Id f : cavity) {
       const auto& v = faces_[f].v;
       if (predicates::orient3d(point(v[0]).data(), point(v[1]).data(), point(v[2]).data(),
@@ -639,7 +626,7 @@ class Generator {
     return true;
   }
 
-  // Recovery: remove the tetrahedra within `scale` times its size of each face left over,
+  // Recovery: remove the tetrahedra within 2 `scale` times the size of each face left over,
   // put their faces back on the front and queue every front face again.
   void refront(const std::vector<Id>& left, double scale) {
     std::vector<Id> doomed;
@@ -708,7 +695,10 @@ class Generator {
       if (nb != no_id) {
         if (doomed[nb]) continue;  // removed too (before or after c): nothing between them
         Id j = 0;
-        while (neighbours_[4 * std::size_t(nb) + j] != c) ++j;
+        while (j < 4 && neighbours_[4 * std::size_t(nb) + j] != c) ++j;
+        if (j == 4)
+          throw WorkError("aft3d: the neighbours of tetrahedron " + std::to_string(c) +
+                          " are not symmetric");
         neighbours_[4 * std::size_t(nb) + j] = no_id;
         add_face(face, 4 * nb + j);
         continue;
@@ -798,7 +788,7 @@ class Generator {
   std::vector<Candidate> candidates_;
   std::vector<Vec> nearby_;
   std::vector<Id> free_faces_, free_edges_;
-  std::uint32_t queued_ = 0;
+  std::uint64_t queued_ = 0;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap_;
   Aft3Stats stats_;
   Id hint_ = no_id;
@@ -834,7 +824,28 @@ double spacing_ratio(const Front3& front, const SizeField<3>& field) {
 }  // namespace
 
 Aft3Result advance_front_3d(const Front3& front, const SizeField<3>& field,
-                            const Aft3Options& options) {
+                            const Aft3Options& given) {
+  // The front as given: indices in range, one marker per face (or none), no face of zero
+  // area (its key, the shortest height, would be NaN and break the heap's order).
+  if (!front.markers.empty() && front.markers.size() != front.faces.size())
+    throw InputError("the front", "",
+                     std::to_string(front.markers.size()) + " markers for " +
+                         std::to_string(front.faces.size()) + " faces");
+  for (std::size_t i = 0; i < front.faces.size(); ++i) {
+    const auto& f = front.faces[i];
+    for (Id v : f)
+      if (v >= front.points.size())
+        throw InputError("the front", "face " + std::to_string(i),
+                         "vertex " + std::to_string(v) + " does not exist");
+    const Vec a = front.points[f[0]], b = front.points[f[1]], c = front.points[f[2]];
+    if (!((b - a).cross(c - a).norm() > 0))
+      throw InputError("the front", "face " + std::to_string(i), "zero area");
+  }
+  // 4 c + i must stay below no_id: at most 2^30 - 1 tetrahedra.
+  Aft3Options options = given;
+  options.max_tetrahedra = std::min<std::size_t>(options.max_tetrahedra, (no_id - 3) / 4);
+  options.max_attempts = std::max(options.max_attempts, 1);
+  options.max_refronts = std::max(options.max_refronts, 0);
   // A bucket grid where the spacing varies less than 32:1, the ADT beyond (as aft2d.cpp).
   if (spacing_ratio(front, field) <= 32)
     return Generator<BucketGrid<3>>(front, field, options).run();

@@ -12,9 +12,12 @@
 namespace aftmesh {
 namespace {
 
-class LatticeSizeField final : public SizeField<3> {
+// The lattice of min over the surface's vertices v of sign h_v + growth |x - x_v|: with sign 1
+// the boundary-grown spacing, with sign -1 minus the spacing that shrinks from the boundary's
+// at the same rate (the lower bound of bounded_by_boundary).
+class Lattice {
  public:
-  LatticeSizeField(const ClosedSurface& s, double growth) {
+  Lattice(const ClosedSurface& s, double growth, double sign) {
     const std::size_t nv = s.coords.size() / 3;
     std::vector<double> sum(nv, 0);
     std::vector<int> count(nv, 0);
@@ -43,7 +46,14 @@ class LatticeSizeField final : public SizeField<3> {
     // A lattice of at most 2^21 nodes, cells no smaller than the smallest boundary size.
     const Vector<3> extent = (hi - lo).cwiseMax(1e-300);
     double cell = std::max(smallest, std::cbrt(extent.prod() / double(1 << 21)));
-    for (int k = 0; k < 3; ++k) n_[k] = 2 + int(std::ceil(extent[k] / cell));
+    for (;; cell *= 1.05) {
+      std::size_t total = 1;
+      for (int k = 0; k < 3; ++k) {
+        n_[k] = 2 + int(std::ceil(extent[k] / cell));
+        total *= std::size_t(n_[k]);
+      }
+      if (total <= std::size_t(1) << 21) break;
+    }
     origin_ = lo;
     cell_ = cell;
     const std::size_t nodes = std::size_t(n_[0]) * n_[1] * n_[2];
@@ -53,7 +63,7 @@ class LatticeSizeField final : public SizeField<3> {
     std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
     for (std::size_t v = 0; v < nv; ++v) {
       if (!count[v]) continue;
-      const double hv = sum[v] / count[v];
+      const double hv = sign * sum[v] / count[v];
       const Vector<3> x = p(Id(v));
       int base[3];
       for (int k = 0; k < 3; ++k)
@@ -95,12 +105,13 @@ class LatticeSizeField final : public SizeField<3> {
     }
   }
 
-  Matrix<3> transformation(const Vector<3>& x, Id* = nullptr) const override {
-    // Trilinear interpolation in the cell that holds x (clamped to the lattice).
+  // Trilinear interpolation in the cell that holds x (clamped to the lattice).
+  double value(const Vector<3>& x) const {
     int g[3];
     double w[3];
     for (int k = 0; k < 3; ++k) {
-      const double u = std::clamp((x[k] - origin_[k]) / cell_, 0.0, double(n_[k] - 1));
+      double u = (x[k] - origin_[k]) / cell_;
+      u = u > 0 ? std::min(u, double(n_[k] - 1)) : 0.0;  // NaN: 0
       g[k] = std::min(int(u), n_[k] - 2);
       w[k] = u - g[k];
     }
@@ -110,7 +121,7 @@ class LatticeSizeField final : public SizeField<3> {
       const double weight = (i ? w[0] : 1 - w[0]) * (j ? w[1] : 1 - w[1]) * (k ? w[2] : 1 - w[2]);
       h += weight * h_[index(g[0] + i, g[1] + j, g[2] + k)];
     }
-    return Matrix<3>::Identity() / h;
+    return h;
   }
 
  private:
@@ -127,7 +138,43 @@ class LatticeSizeField final : public SizeField<3> {
   std::vector<double> h_;
 };
 
+class LatticeSizeField final : public SizeField<3> {
+ public:
+  LatticeSizeField(const ClosedSurface& s, double growth) : lattice_(s, growth, 1) {}
+  Matrix<3> transformation(const Vector<3>& x, Id* = nullptr) const override {
+    return Matrix<3>::Identity() / lattice_.value(x);
+  }
+
+ private:
+  Lattice lattice_;
+};
+
+// A field's spacings bounded by the boundary's grown (above) and shrunk (below) at a rate.
+class BoundedSizeField final : public SizeField<3> {
+ public:
+  BoundedSizeField(std::shared_ptr<const SizeField<3>> field, const ClosedSurface& s, double growth)
+      : field_(std::move(field)), upper_(s, growth, 1), lower_(s, growth, -1) {}
+  Matrix<3> transformation(const Vector<3>& x, Id* hint) const override {
+    const Matrix<3> t = field_->transformation(x, hint);
+    const double hi = upper_.value(x), lo = -lower_.value(x);
+    MeshParameters<3> p = parameters_from_transformation<3>(t);
+    if (p.spacings.maxCoeff() <= hi && p.spacings.minCoeff() >= lo) return t;
+    for (int i = 0; i < 3; ++i) p.spacings[i] = std::clamp(p.spacings[i], std::min(lo, hi), hi);
+    return aftmesh::transformation<3>(p);
+  }
+
+ private:
+  std::shared_ptr<const SizeField<3>> field_;
+  Lattice upper_, lower_;
+};
+
 }  // namespace
+
+std::shared_ptr<const SizeField<3>> bounded_by_boundary(const ClosedSurface& surface,
+                                                        std::shared_ptr<const SizeField<3>> field,
+                                                        double growth) {
+  return std::make_shared<BoundedSizeField>(std::move(field), surface, growth);
+}
 
 std::shared_ptr<const SizeField<3>> boundary_size_field(const ClosedSurface& surface,
                                                         double growth) {

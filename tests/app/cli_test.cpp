@@ -159,6 +159,19 @@ TEST(Cli, MeshOfASurfaceWithAControlFile) {
   r = run("mesh " AFTMESH_CASES "/cube/surface.mesh --size 0.1 --control " + line + " -o " +
           temp("never.mesh"));
   EXPECT_EQ(r.code, 2);
+  // 5:1 constant fields on the cube's isotropic surface at 0.1, coarser (0.1 x 0.5 x 0.5) and
+  // finer (0.02 x 0.1 x 0.1) than it: bounded by the surface's sizes near it, both complete.
+  for (const char* spacings : {"[0.1, 0.5, 0.5]", "[0.02, 0.1, 0.1]"}) {
+    const std::string control = temp("stretched.json");
+    std::ofstream(control) << R"({"dimension": 3, "constant": {"directions": )"
+                              R"([[0, 0, 1], [1, 0, 0], [0, 1, 0]], "spacings": )"
+                           << spacings << "}}";
+    r = run("mesh " AFTMESH_CASES "/cube/surface.mesh --control " + control + " -o " +
+            temp("stretched.mesh"));
+    EXPECT_EQ(r.code, 0) << spacings << ": " << r.err;
+    r = run("quality " + temp("stretched.mesh"));
+    EXPECT_EQ(r.code, 0) << spacings << ": " << r.out << r.err;
+  }
 }
 
 // Nothing lost (#11): a run killed while it writes leaves the user's previous file exactly as

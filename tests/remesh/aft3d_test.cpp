@@ -3,6 +3,8 @@
 // (core/validation.hpp) whose volume is the enclosed volume to 1e-12 and whose boundary faces
 // are the input's, unchanged; runs are repeatable; a run that cannot finish says where.
 #include <gtest/gtest.h>
+#include <aftmesh/core/error.hpp>
+#include <aftmesh/core/topology.hpp>
 #include <aftmesh/core/validation.hpp>
 #include <aftmesh/remesh/aft3d.hpp>
 #include <aftmesh/remesh/surface3d.hpp>
@@ -19,9 +21,10 @@ namespace {
 using test::RandomSurface;
 
 // Meshes `r` in `field` and checks the result; returns it for further checks.
-Aft3Result mesh_and_check(const RandomSurface& r, const SizeField<3>& field) {
+Aft3Result mesh_and_check(const RandomSurface& r, const SizeField<3>& field,
+                          const Aft3Options& aft = {}) {
   const ClosedSurface s = check_closed_surface(r.surface, r.description);
-  const Aft3Result result = advance_front_3d(Front3::from(s), field);
+  const Aft3Result result = advance_front_3d(Front3::from(s), field, aft);
   EXPECT_EQ(result.status, Aft3Result::Status::done) << result.message;
   CheckOptions options;
   options.expected_measure = s.volume;
@@ -42,7 +45,7 @@ Aft3Result mesh_and_check(const RandomSurface& r, const SizeField<3>& field) {
     }
   EXPECT_EQ(changed, 0u);
   // The neighbours are those of the final mesh.
-  EXPECT_EQ(result.neighbours.size(), 4 * std::size_t(result.mesh.num_cells()));
+  EXPECT_EQ(result.neighbours, cell_neighbours(result.mesh));
   return result;
 }
 
@@ -138,6 +141,41 @@ TEST(Aft3d, ARunPastTheTetrahedronLimitStallsAndSaysWhere) {
                                  result.mesh.point_data(v[2]), result.mesh.point_data(v[3])}),
               0);
   }
+}
+
+// The recovery paths (#8 point 3): with one attempt per face before the wider search, faces
+// are left over and closed from a kernel point or re-fronted; the meshes are valid all the
+// same, and the neighbours survive the removals.
+TEST(Aft3d, FacesLeftOverAreClosedOrReFronted) {
+  std::size_t cavities = 0, refronts = 0, removed = 0;
+  for (int seed : {3, 11}) {  // seed 3 closes a cavity, seed 11 re-fronts once
+    const RandomSurface r = test::random_closed_surface(seed);
+    SCOPED_TRACE(r.description);
+    const ConstantSizeField<3> field(MeshParameters<3>::isotropic(r.spacing));
+    Aft3Options options;
+    options.max_attempts = 1;
+    const Aft3Result result = mesh_and_check(r, field, options);
+    cavities += result.stats.cavities;
+    refronts += result.stats.refronts;
+    removed += result.stats.removed;
+  }
+  EXPECT_GT(cavities, 0u);
+  EXPECT_GT(refronts, 0u);
+  EXPECT_GT(removed, 0u);
+}
+
+TEST(Aft3d, ABrokenFrontIsBadInput) {
+  Front3 front;
+  front.points = {Vector<3>(0, 0, 0), Vector<3>(1, 0, 0), Vector<3>(0, 1, 0)};
+  front.faces = {{0, 1, 7}};
+  const ConstantSizeField<3> field(MeshParameters<3>::isotropic(1));
+  EXPECT_THROW(advance_front_3d(front, field), InputError);
+  front.faces = {{0, 1, 2}};
+  front.markers = {1, 2};
+  EXPECT_THROW(advance_front_3d(front, field), InputError);
+  front.markers.clear();
+  front.points[2] = Vector<3>(2, 0, 0);  // collinear: zero area
+  EXPECT_THROW(advance_front_3d(front, field), InputError);
 }
 
 }  // namespace

@@ -37,7 +37,8 @@ struct Aft3Options {
   // Re-fronting rounds (remove the tetrahedra around the faces left over and advance again)
   // before the run is declared stalled.
   int max_refronts = 40;
-  // Stop (stalled) past this many tetrahedra: a guard against a runaway size field.
+  // Stop (stalled) on reaching this many tetrahedra: a guard against a runaway size field.
+  // At most 2^30 - 1 (the neighbour links 4 c + i are 32-bit ids).
   std::size_t max_tetrahedra = 500'000'000;
 };
 
@@ -58,6 +59,8 @@ struct Aft3Result {
   Aft3Stats stats;
 };
 
+// Throws InputError when a face refers to a missing vertex or has zero area, or the markers
+// do not match the faces.
 Aft3Result advance_front_3d(const Front3& front, const SizeField<3>& field,
                             const Aft3Options& options = {});
 
@@ -72,6 +75,17 @@ namespace aftmesh {
 // interpolated trilinearly: h varies by at most `growth` per unit length, so a lattice cell
 // of c costs at most about growth c of accuracy.
 std::shared_ptr<const SizeField<3>> boundary_size_field(const ClosedSurface& surface,
+                                                        double growth = 0.2);
+
+// `field` with every spacing bounded by the surface's own sizes: no larger than
+// min_v h_v + growth |x - x_v| (boundary_size_field) and no smaller than
+// max_v h_v - growth |x - x_v|, so that near the surface the sizes are the surface's and
+// further in they blend into the field's. Without it the front must repair a surface that
+// does not fit the field face by face (a cube's faces at 0.1 in a field of 0.1 x 0.5 x 0.5
+// stalled after 40 re-frontings; bounded, it meshes in 0.1 s). Where the field is anisotropic
+// each spacing is bounded on its own direction.
+std::shared_ptr<const SizeField<3>> bounded_by_boundary(const ClosedSurface& surface,
+                                                        std::shared_ptr<const SizeField<3>> field,
                                                         double growth = 0.2);
 
 }  // namespace aftmesh
