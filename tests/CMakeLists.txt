@@ -198,6 +198,16 @@ target_link_libraries(aftmesh_stress PRIVATE aftmesh::remesh aftmesh::metric CLI
 aftmesh_set_warnings(aftmesh_stress)
 add_test(NAME stress.smoke COMMAND aftmesh_stress --runs 40 --seed 11)
 set_tests_properties(stress.smoke PROPERTIES LABELS stress TIMEOUT 600)
+# The 3D stress check (#8, #11): random closed surfaces (tests/support/random_surfaces.hpp)
+# meshed by the 3D advancing front in constant, boundary-grown, graded and stretched fields,
+# each run in a child process; .ci/run meshes 200 of them, ctest 16 (seeds 0..15: each field
+# twice on both kinds of surface; a few seconds in Release, also run under the sanitizers).
+add_executable(aftmesh_stress3d stress/stress3d.cpp)
+target_link_libraries(aftmesh_stress3d PRIVATE aftmesh::remesh aftmesh::metric CLI11::CLI11)
+target_include_directories(aftmesh_stress3d PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+aftmesh_set_warnings(aftmesh_stress3d)
+add_test(NAME stress.smoke3d COMMAND aftmesh_stress3d --runs 16 --seed 0 --time-limit 120)
+set_tests_properties(stress.smoke3d PROPERTIES LABELS stress TIMEOUT 600)
 
 # find_package(aftmesh) from an installed tree. Not under the sanitizers: the installed
 # static libraries would need the sanitizer runtime in the consumer too.
