@@ -264,6 +264,16 @@ double orient3d(const double* a, const double* b, const double* c, const double*
                            (std::abs(adxbdy) + std::abs(bdxady)) * std::abs(cdz);
   const double bound = orient3d_bound * permanent;
   if (det > bound || -det > bound) return -det;
+  // Exact zeros without the expansions (about 20 times slower), both common in meshes: four
+  // points on a plane x, y or z = constant (the three differences along that axis are exactly
+  // zero, so is the determinant), and a repeated point (faces that share a vertex).
+  if ((adx == 0 && bdx == 0 && cdx == 0) || (ady == 0 && bdy == 0 && cdy == 0) ||
+      (adz == 0 && bdz == 0 && cdz == 0))
+    return 0;
+  const auto same = [](const double* p, const double* q) {
+    return p[0] == q[0] && p[1] == q[1] && p[2] == q[2];
+  };
+  if (same(a, b) || same(a, c) || same(a, d) || same(b, c) || same(b, d) || same(c, d)) return 0;
   return -shewchuk_orient3d_exact(a, b, c, d);
 }
 

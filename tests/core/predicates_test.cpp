@@ -311,3 +311,28 @@ TEST(SegmentTriangle3d, MatchesAnExactRationalOracleWhenTransversal) {
 
 }  // namespace
 }  // namespace aftmesh::predicates
+
+namespace aftmesh::predicates {
+namespace {
+
+// The exact zeros orient3d decides without its expansions: four points on an axis-aligned
+// plane, and a repeated point; a point just off such a plane is still decided exactly.
+TEST(Orient3d, AxisPlanesAndRepeatedPointsAreExactlyZero) {
+  const double a[3] = {0.1, 0.7, 0.3}, b[3] = {0.9, 0.2, 0.3}, c[3] = {0.4, 0.4, 0.3};
+  const double d[3] = {0.3333, 0.123456789, 0.3};
+  EXPECT_EQ(orient3d(a, b, c, d), 0.0);
+  const double e[3] = {0.3, 0.5, 0.1}, f[3] = {0.3, 0.1, 0.9}, g[3] = {0.3, 0.8, 0.8};
+  const double h[3] = {0.3, 0.123, 0.456};
+  EXPECT_EQ(orient3d(e, f, g, h), 0.0);  // x = 0.3 for all four
+  EXPECT_EQ(orient3d(a, b, c, a), 0.0);
+  EXPECT_EQ(orient3d(a, b, b, d), 0.0);
+  const double above[3] = {0.3333, 0.123456789, std::nextafter(0.3, 1.0)};
+  const double below[3] = {0.3333, 0.123456789, std::nextafter(0.3, 0.0)};
+  const double s = orient3d(a, b, c, above), t = orient3d(a, b, c, below);
+  EXPECT_NE(s, 0.0);
+  EXPECT_NE(t, 0.0);
+  EXPECT_LT(s * t, 0.0);
+}
+
+}  // namespace
+}  // namespace aftmesh::predicates
