@@ -308,7 +308,7 @@ class Generator {
   // 3D): a face used twice leaves the front, new faces enter it. Neighbours are recorded on
   // the way, as in aft2d.cpp.
   void accept(Id f, Id d) {
-    const auto [a, b, c] = faces_[f].v;
+    const Id a = faces_[f].v[0], b = faces_[f].v[1], c = faces_[f].v[2];
     const Id t = mesh_.add_cell({a, b, c, d});
     ++live_cells_;
     alive_cell_.push_back(true);
@@ -380,7 +380,8 @@ class Generator {
 
   // Step 5: the tetrahedron (a, b, c, d) on face f is consistent with the front.
   bool consistent(Id f, const Vec& pd, Id d) const {
-    const auto [a, b, c] = faces_[f].v;
+    // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
+    const Id a = faces_[f].v[0], b = faces_[f].v[1], c = faces_[f].v[2];
     const Vec pa = point(a), pb = point(b), pc = point(c);
     if (predicates::orient3d(pa.data(), pb.data(), pc.data(), pd.data()) <= 0) return false;
     // The new sides (those not on the front already) and the new faces (those that do not
@@ -457,7 +458,7 @@ class Generator {
   // Steps 1-6 for face f. widen > 0: the recovery search, over `widen` times the radius.
   bool step(Id f, double widen) {
     const bool wide = widen > 0;
-    const auto [ia, ib, ic] = faces_[f].v;
+    const Id ia = faces_[f].v[0], ib = faces_[f].v[1], ic = faces_[f].v[2];
     const Vec pa = point(ia), pb = point(ib), pc = point(ic);
     // Step 2: T at the centroid; the normalized space centred there.
     const Vec m = (pa + pb + pc) / 3;
