@@ -26,6 +26,7 @@
 #include "mesh3d.hpp"
 #include "plot.hpp"
 #include "progress.hpp"
+#include "stage_times.hpp"
 
 namespace aftmesh::cli {
 namespace {
@@ -136,22 +137,7 @@ void add_mesh_command(CLI::App& app, Run& run) {
       if (extension != ".json")
         return mesh_surface(
             {o->domain, o->output, o->control, o->size, o->max_elements, o->timings});
-      using Clock = std::chrono::steady_clock;
-      struct Lap {
-        std::string stage;
-        double wall, cpu;
-      };
-      std::vector<Lap> times;
-      Clock::time_point start = Clock::now();
-      std::clock_t cpu_start = std::clock();
-      auto lap = [&](const char* stage) {
-        const Clock::time_point now = Clock::now();
-        const std::clock_t cpu_now = std::clock();
-        times.push_back({stage, std::chrono::duration<double>(now - start).count(),
-                         double(cpu_now - cpu_start) / CLOCKS_PER_SEC});
-        start = now;
-        cpu_start = cpu_now;
-      };
+      StageTimes times;
       Domain2 domain;
       {
         Progress progress("reading " + o->domain);
@@ -168,7 +154,7 @@ void add_mesh_command(CLI::App& app, Run& run) {
         limits.max_triangles = o->max_elements;
         boundary = discretize_boundary(domain, *field, limits);
       }
-      lap("reading and discretizing");
+      times.lap("reading and discretizing");
       for (const std::string& w : boundary.warnings)
         std::fprintf(stderr, "aftmesh: warning: %s: %s\n", o->domain.c_str(), w.c_str());
       Aft2Result result;
@@ -179,7 +165,7 @@ void add_mesh_command(CLI::App& app, Run& run) {
         aft.max_triangles = std::size_t(std::min(4 * o->max_elements, 4e18));
         result = advance_front_2d(boundary.front, *field, aft);
       }
-      lap("advancing front (17.3.11)");
+      times.lap("advancing front (17.3.11)");
       if (result.status != Aft2Result::Status::done)
         throw WorkError(o->domain + ": " + result.message);
       std::optional<ImproveStats> improve;
@@ -187,31 +173,23 @@ void add_mesh_command(CLI::App& app, Run& run) {
         Progress progress("improving");
         improve.emplace(improve_mesh_2d(result.mesh, *field, std::move(result.neighbours)));
       }
-      lap("swapping and smoothing (17.3.12)");
+      times.lap("swapping and smoothing (17.3.12)");
       CheckOptions check_options;
       check_options.expected_measure = boundary.area;
       const MeshCheck check = check_mesh(result.mesh, check_options);
       if (!check.ok())
         throw WorkError(o->domain + ": the generated mesh is invalid: " + check.problems.front());
-      lap("validity check");
+      times.lap("validity check");
       {
         Progress progress("writing " + o->output);
         write_mesh(o->output, result.mesh);
       }
-      lap("writing");
+      times.lap("writing");
       std::printf("%s: %u vertices, %u triangles, %u boundary sides -> %s\n", o->domain.c_str(),
                   result.mesh.num_verts(), result.mesh.num_cells(), result.mesh.num_facets(),
                   o->output.c_str());
       if (o->timings) {
-        Lap total{"total", 0, 0};
-        std::printf("  %-34s %9s %9s\n", "stage", "wall (s)", "cpu (s)");
-        for (const Lap& t : times) {
-          std::printf("  %-34s %9.3f %9.3f\n", t.stage.c_str(), t.wall, t.cpu);
-          total.wall += t.wall;
-          total.cpu += t.cpu;
-        }
-        std::printf("  %-34s %9.3f %9.3f (%.2f us per triangle, wall)\n", "total", total.wall,
-                    total.cpu, 1e6 * total.wall / std::max<double>(result.mesh.num_cells(), 1));
+        times.print(result.mesh.num_cells(), "triangle");
         const Aft2Stats& st = result.stats;
         std::printf(
             "  front steps %zu, retries %zu, recoveries %zu; existing nodes chosen %zu, "

@@ -11,35 +11,19 @@
 #include <aftmesh/solver_io/mesh_file.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "progress.hpp"
+#include "stage_times.hpp"
 
 namespace aftmesh::cli {
 
 int mesh_surface(const MeshSurfaceOptions& o) {
-  using Clock = std::chrono::steady_clock;
-  struct Lap {
-    std::string stage;
-    double wall, cpu;
-  };
-  std::vector<Lap> times;
-  Clock::time_point start = Clock::now();
-  std::clock_t cpu_start = std::clock();
-  auto lap = [&](const char* stage) {
-    const Clock::time_point now = Clock::now();
-    const std::clock_t cpu_now = std::clock();
-    times.push_back({stage, std::chrono::duration<double>(now - start).count(),
-                     double(cpu_now - cpu_start) / CLOCKS_PER_SEC});
-    start = now;
-    cpu_start = cpu_now;
-  };
+  StageTimes times;
   ClosedSurface surface;
   {
     Progress progress("reading " + o.surface);
@@ -49,7 +33,7 @@ int mesh_surface(const MeshSurfaceOptions& o) {
     for (const std::string& w : report.warnings)
       std::fprintf(stderr, "aftmesh: warning: %s: %s\n", o.surface.c_str(), w.c_str());
   }
-  lap("reading and checking the surface");
+  times.lap("reading and checking the surface");
   std::shared_ptr<const SizeField<3>> field;
   if (o.size > 0) {
     field = std::make_shared<ConstantSizeField<3>>(MeshParameters<3>::isotropic(o.size));
@@ -123,39 +107,31 @@ int mesh_surface(const MeshSurfaceOptions& o) {
     aft.max_tetrahedra = std::size_t(std::min(4 * o.max_elements, 4e18));
     result = advance_front_3d(Front3::from(surface), *field, aft);
   }
-  lap("advancing front (17.3.14)");
+  times.lap("advancing front (17.3.14)");
   if (result.status != Aft3Result::Status::done) throw WorkError(o.surface + ": " + result.message);
   Improve3Stats improve;
   {
     Progress progress("improving");
     improve = improve_mesh_3d(result.mesh, *field);
   }
-  lap("swaps and smoothing (#8 point 4)");
+  times.lap("swaps and smoothing (#8 point 4)");
   CheckOptions check_options;
   check_options.expected_measure = surface.volume;
   check_options.measure_tolerance = 1e-12;
   const MeshCheck check = check_mesh(result.mesh, check_options);
   if (!check.ok())
     throw WorkError(o.surface + ": the generated mesh is invalid: " + check.problems.front());
-  lap("validity check");
+  times.lap("validity check");
   {
     Progress progress("writing " + o.output);
     write_mesh(o.output, result.mesh);
   }
-  lap("writing");
+  times.lap("writing");
   std::printf("%s: %u vertices, %u tetrahedra, %u boundary faces -> %s\n", o.surface.c_str(),
               result.mesh.num_verts(), result.mesh.num_cells(), result.mesh.num_facets(),
               o.output.c_str());
   if (o.timings) {
-    Lap total{"total", 0, 0};
-    std::printf("  %-34s %9s %9s\n", "stage", "wall (s)", "cpu (s)");
-    for (const Lap& t : times) {
-      std::printf("  %-34s %9.3f %9.3f\n", t.stage.c_str(), t.wall, t.cpu);
-      total.wall += t.wall;
-      total.cpu += t.cpu;
-    }
-    std::printf("  %-34s %9.3f %9.3f (%.2f us per tetrahedron, wall)\n", "total", total.wall,
-                total.cpu, 1e6 * total.wall / std::max<double>(result.mesh.num_cells(), 1));
+    times.print(result.mesh.num_cells(), "tetrahedron");
     const Aft3Stats& st = result.stats;
     std::printf(
         "  front steps %zu, retries %zu, recoveries %zu, cavities closed from a point %zu, "
