@@ -11,6 +11,7 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <type_traits>
 #include <vector>
 
@@ -50,32 +51,31 @@ class BucketGrid {
     assert(!contains(object));
     if (object >= objects_.size()) objects_.resize(std::size_t(object) + 1);
     Object& o = objects_[object];
-    o.min = min;
-    o.max = max;
     o.live = true;
     for (int k = 0; k < Dim; ++k) {
-      o.first[k] = index(min[k], k);
-      o.last[k] = index(max[k], k);
+      o.first[k] = static_cast<std::int32_t>(index(min[k], k));
+      o.last[k] = static_cast<std::int32_t>(index(max[k], k));
     }
-    o.entries = no_id;
+    Entry entry;
+    entry.object = object;
+    entry.min = min;
+    if constexpr (!Points) entry.max = max;
     for_cells(o.first, o.last, [&](std::size_t c) {
-      Id e;  // an entry from the pool: no allocation per bucket
-      if (free_ != no_id) {
-        e = free_;
-        free_ = entries_[e].next;
-      } else {
-        e = static_cast<Id>(entries_.size());
-        entries_.emplace_back();
-        links_.emplace_back();
+      Id h = head_[c];
+      if (h == no_id || chunks_[h].count == chunk_size) {  // a chunk from the pool
+        Id fresh;
+        if (free_ != no_id) {
+          fresh = free_;
+          free_ = chunks_[fresh].next;
+        } else {
+          fresh = static_cast<Id>(chunks_.size());
+          chunks_.emplace_back();
+        }
+        chunks_[fresh].next = h;
+        chunks_[fresh].count = 0;
+        head_[c] = h = fresh;
       }
-      entries_[e].object = object;
-      entries_[e].next = head_[c];
-      entries_[e].min = min;
-      if constexpr (!Points) entries_[e].max = max;
-      links_[e] = {no_id, o.entries, static_cast<Id>(c)};
-      if (head_[c] != no_id) links_[head_[c]].prev = e;
-      head_[c] = e;
-      o.entries = e;
+      chunks_[h].entry[chunks_[h].count++] = entry;
     });
     ++size_;
   }
@@ -83,21 +83,26 @@ class BucketGrid {
   bool erase(Id object) {
     if (!contains(object)) return false;
     Object& o = objects_[object];
-    // Unlinked through the object's own chain of entries: no walk along the buckets, which
-    // near a graded front's small sides hold dozens of entries.
-    for (Id e = o.entries; e != no_id;) {
-      const Link l = links_[e];
-      const Id next = entries_[e].next;
-      if (l.prev == no_id) {
-        head_[l.cell] = next;
-      } else {
-        entries_[l.prev].next = next;
+    // In each of its cells: the entry is overwritten by the last one of the cell's first chunk
+    // (the only chunk that is not full), which is freed when it empties.
+    for_cells(o.first, o.last, [&](std::size_t c) {
+      const Id h = head_[c];
+      Chunk& head = chunks_[h];
+      for (Id k = h; k != no_id; k = chunks_[k].next) {
+        Chunk& chunk = chunks_[k];
+        for (std::uint32_t i = 0; i < chunk.count; ++i)
+          if (chunk.entry[i].object == object) {
+            chunk.entry[i] = head.entry[--head.count];
+            if (head.count == 0) {
+              head_[c] = head.next;
+              head.next = free_;
+              free_ = h;
+            }
+            return;
+          }
       }
-      if (next != no_id) links_[next].prev = l.prev;
-      entries_[e].next = free_;
-      free_ = e;
-      e = l.sibling;
-    }
+      assert(false && "an object's entry is missing from its cell");
+    });
     o.live = false;
     --size_;
     return true;
@@ -106,35 +111,36 @@ class BucketGrid {
   // Calls visit(object) for every stored box with min <= tmax and max >= tmin.
   template <class Visit>
   void overlapping(const Vec& tmin, const Vec& tmax, Visit&& visit) const {
-    std::array<long, Dim> first, last;
+    std::array<std::int32_t, Dim> first, last;
     for (int k = 0; k < Dim; ++k) {
-      first[k] = index(tmin[k], k);
-      last[k] = index(tmax[k], k);
+      first[k] = static_cast<std::int32_t>(index(tmin[k], k));
+      last[k] = static_cast<std::int32_t>(index(tmax[k], k));
       if (first[k] > last[k]) return;  // an empty (or NaN) target
     }
-    for_each_index(first, last, [&](const std::array<long, Dim>& at) {
-      for (Id e = head_[flat(at)]; e != no_id; e = entries_[e].next) {
-        // The box is in the entry: no look-up of the object (a cache miss per entry).
-        const Entry& en = entries_[e];
-        bool overlaps = true;
-        for (int k = 0; k < Dim; ++k)
-          overlaps = overlaps && en.min[k] <= tmax[k] && en.upper()[k] >= tmin[k];
-        if (!overlaps) continue;
-        // Reported from one cell: the one holding the lower corner of the overlap of the box
-        // and the query.
-        bool reference = true;
-        for (int k = 0; k < Dim; ++k)
-          reference = reference && std::max(index(en.min[k], k), first[k]) == at[k];
-        if (reference) visit(en.object);
+    for_each_index(first, last, [&](const std::array<std::int32_t, Dim>& at) {
+      for (Id k = head_[flat(at)]; k != no_id; k = chunks_[k].next) {
+        const Chunk& chunk = chunks_[k];
+        for (std::uint32_t i = 0; i < chunk.count; ++i) {
+          // The box is in the entry: no look-up of the object (a cache miss per entry).
+          const Entry& en = chunk.entry[i];
+          bool overlaps = true;
+          for (int d = 0; d < Dim; ++d)
+            overlaps = overlaps && en.min[d] <= tmax[d] && en.upper()[d] >= tmin[d];
+          if (!overlaps) continue;
+          // Reported from one cell: the one holding the lower corner of the overlap of the box
+          // and the query.
+          bool reference = true;
+          for (int d = 0; d < Dim; ++d)
+            reference = reference && std::max<long>(index(en.min[d], d), first[d]) == at[d];
+          if (reference) visit(en.object);
+        }
       }
     });
   }
 
  private:
   struct Object {
-    Vec min{}, max{};
-    std::array<long, Dim> first{}, last{};
-    Id entries = no_id;  // its entries, chained through Link::sibling
+    std::array<std::int32_t, Dim> first{}, last{};  // its range of cells
     bool live = false;
   };
 
@@ -143,15 +149,15 @@ class BucketGrid {
     if (!(t > 0)) return 0;  // also NaN
     return std::min(static_cast<long>(t), n_[k] - 1);
   }
-  std::size_t flat(const std::array<long, Dim>& at) const {
+  std::size_t flat(const std::array<std::int32_t, Dim>& at) const {
     std::size_t c = 0;
     for (int k = Dim - 1; k >= 0; --k) c = c * static_cast<std::size_t>(n_[k]) + at[k];
     return c;
   }
   template <class F>
-  static void for_each_index(const std::array<long, Dim>& first, const std::array<long, Dim>& last,
-                             F&& f) {
-    std::array<long, Dim> at = first;
+  static void for_each_index(const std::array<std::int32_t, Dim>& first,
+                             const std::array<std::int32_t, Dim>& last, F&& f) {
+    std::array<std::int32_t, Dim> at = first;
     for (;;) {
       f(at);
       int k = 0;
@@ -163,8 +169,9 @@ class BucketGrid {
     }
   }
   template <class F>
-  void for_cells(const std::array<long, Dim>& first, const std::array<long, Dim>& last, F&& f) {
-    std::array<long, Dim> at = first;
+  void for_cells(const std::array<std::int32_t, Dim>& first,
+                 const std::array<std::int32_t, Dim>& last, F&& f) {
+    std::array<std::int32_t, Dim> at = first;
     for (;;) {
       f(flat(at));
       int k = 0;
@@ -179,16 +186,17 @@ class BucketGrid {
   Vec origin_;
   double inv_h_ = 1.0;
   std::array<long, Dim> n_{};
-  // Each bucket is a singly linked list of entries in one pool, with a free list: buckets
-  // cost 4 bytes and inserting allocates nothing once the pool has grown (a vector per
-  // bucket made a malloc on most first inserts and kept its capacity). Each entry holds a copy
-  // of its box, so a query tests it without reading the object's record: on square-hole at
-  // 3e5 triangles this took a third of the front's L1 misses (cachegrind: 31 -> 20 million).
+  // Each bucket is a list of chunks of up to chunk_size entries, the chunks in one pool with a
+  // free list: buckets cost 4 bytes, inserting allocates nothing once the pool has grown, and
+  // a query reads a bucket's entries from a few contiguous blocks. (A linked list of single
+  // entries, the layout before, cost a cache miss per entry: 3D front searches at 10^5
+  // tetrahedra spent about 30 ns per entry scanned; bench/README.md.) Each entry holds a copy
+  // of its box, so a query tests it without reading the object's record.
   struct Corner {};  // the upper corner of a point: its lower one
   struct Entry {
-    Id object = no_id, next = no_id;
     Vec min{};
     [[no_unique_address]] std::conditional_t<Points, Corner, Vec> max{};
+    Id object = no_id;
     const Vec& upper() const {
       if constexpr (Points) {
         return min;
@@ -197,14 +205,14 @@ class BucketGrid {
       }
     }
   };
-  // Beside each entry, what only erase() needs (kept apart so that queries read less): the
-  // previous entry in its bucket, the object's next entry, and the bucket.
-  struct Link {
-    Id prev = no_id, sibling = no_id, cell = no_id;
+  static constexpr std::uint32_t chunk_size = 8;
+  struct Chunk {
+    Id next = no_id;
+    std::uint32_t count = 0;
+    std::array<Entry, chunk_size> entry;
   };
-  std::vector<Id> head_;
-  std::vector<Entry> entries_;
-  std::vector<Link> links_;
+  std::vector<Id> head_;  // per bucket: its first chunk, the only one that may not be full
+  std::vector<Chunk> chunks_;
   Id free_ = no_id;
   std::vector<Object> objects_;
   std::size_t size_ = 0;
