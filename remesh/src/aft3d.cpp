@@ -44,7 +44,6 @@
 #include <queue>
 #include <sstream>
 #include <type_traits>
-#include <unordered_map>
 
 namespace aftmesh {
 
@@ -73,11 +72,6 @@ double ideal_distance(double mean_side) {
   return std::clamp(1.0, 0.7 * mean_side, 1.5 * mean_side);
 }
 
-std::uint64_t edge_key(Id a, Id b) {
-  if (a > b) std::swap(a, b);
-  return (std::uint64_t(a) << 32) | b;
-}
-
 // The heap of faces, smallest first (step 1); equal keys in the order they were queued.
 struct Entry {
   double key;
@@ -93,8 +87,7 @@ class Generator {
       : field_(field),
         options_(options),
         nodes_(make_index<NodeIndex>(front)),
-        face_index_(make_index<Index>(front)),
-        edge_index_(make_index<Index>(front)) {
+        face_index_(make_index<Index>(front)) {
     for (const Vec& p : front.points) add_vertex(p);
     first_interior_ = mesh_.num_verts();
     for (std::size_t i = 0; i < front.faces.size(); ++i) {
@@ -157,9 +150,11 @@ class Generator {
     bool alive = true;
     std::uint64_t stamp = 0;
   };
-  struct Edge {
-    Id a, b;
-    int faces = 0;  // front faces that have it
+  // A front face near the face being advanced, gathered once per step (see step()).
+  struct Near {
+    Id face;
+    std::array<Id, 3> v;
+    Box lo, hi;
   };
 
   // The buckets of the front's search grids: the initial front's mean side (as aft2d.cpp).
@@ -249,7 +244,6 @@ class Generator {
         hi[i] = std::max(hi[i], p[i]);
       }
       if (degree_[v[k]]++ == 0) nodes_.insert(v[k], box(p), box(p));
-      add_edge(v[k], v[(k + 1) % 3]);
     }
     face_index_.insert(f, lo, hi);
     heap_.push({face.key, f, face.stamp});
@@ -270,39 +264,44 @@ class Generator {
         link = &g.next[j];
       }
       if (--degree_[v] == 0) nodes_.erase(v);
-      remove_edge(v, face.v[(k + 1) % 3]);
     }
     face_index_.erase(f);
     free_faces_.push_back(f);
   }
 
-  void add_edge(Id a, Id b) {
-    auto [it, fresh] = edge_of_.try_emplace(edge_key(a, b), no_id);
-    if (fresh) {
-      Id e;
-      if (free_edges_.empty()) {
-        e = static_cast<Id>(edges_.size());
-        edges_.emplace_back();
-      } else {
-        e = free_edges_.back();
-        free_edges_.pop_back();
-      }
-      it->second = e;
-      edges_[e] = {a, b, 0};
-      const Vec pa = point(a), pb = point(b);
-      edge_index_.insert(e, box(pa.cwiseMin(pb)), box(pa.cwiseMax(pb)));
+  // Is a-b a side of a front face? Every front side is (the front has no other), so the faces
+  // of the end with fewer of them tell.
+  bool is_front_edge(Id a, Id b) const {
+    if (degree_[b] < degree_[a]) std::swap(a, b);
+    for (Id f = first_face_[a]; f != no_id;) {
+      const Face& face = faces_[f];
+      if (face.v[0] == b || face.v[1] == b || face.v[2] == b) return true;
+      f = face.next[face.v[0] == a ? 0 : face.v[1] == a ? 1 : 2];
     }
-    ++edges_[it->second].faces;
+    return false;
   }
-  void remove_edge(Id a, Id b) {
-    const auto it = edge_of_.find(edge_key(a, b));
-    const Id e = it->second;
-    if (--edges_[e].faces > 0) return;
-    edge_index_.erase(e);
-    free_edges_.push_back(e);
-    edge_of_.erase(it);
+
+  // The front faces whose boxes meet [lo, hi], into near_ (for steps 2 and 5).
+  void gather(const Box& lo, const Box& hi) {
+    near_.clear();
+    face_index_.overlapping(lo, hi, [&](Id g) {
+      const auto& w = faces_[g].v;
+      Near n{g, w, box(point(w[0])), box(point(w[0]))};
+      for (int k = 1; k < 3; ++k) {
+        const Vec p = point(w[k]);
+        for (int i = 0; i < 3; ++i) {
+          n.lo[i] = std::min(n.lo[i], p[i]);
+          n.hi[i] = std::max(n.hi[i], p[i]);
+        }
+      }
+      near_.push_back(n);
+    });
   }
-  bool is_front_edge(Id a, Id b) const { return edge_of_.count(edge_key(a, b)) != 0; }
+  static bool meets(const Near& n, const Box& lo, const Box& hi) {
+    for (int i = 0; i < 3; ++i)
+      if (n.lo[i] > hi[i] || n.hi[i] < lo[i]) return false;
+    return true;
+  }
 
   // Step 7: store the tetrahedron (a, b, c, d) on face f and update the front (Figure 17.4 in
   // 3D): a face used twice leaves the front, new faces enter it. Neighbours are recorded on
@@ -378,7 +377,10 @@ class Generator {
     return beside_sp && beside_sq;
   }
 
-  // Step 5: the tetrahedron (a, b, c, d) on face f is consistent with the front.
+  // Step 5: the tetrahedron (a, b, c, d) on face f is consistent with the front. near_ holds
+  // (at least) every front face whose box meets the tetrahedron's: a front side or node that
+  // the tests below must see lies on such a face, so one search serves the three tests that
+  // 17.4.4 gives three trees (faces, sides and, added here, nodes).
   bool consistent(Id f, const Vec& pd, Id d) const {
     // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
     const Id a = faces_[f].v[0], b = faces_[f].v[1], c = faces_[f].v[2];
@@ -403,29 +405,39 @@ class Generator {
     }
     const Id dd = d == no_id ? probe_id : d;
     probe_point_ = pd;
-    Box lo = box(pa.cwiseMin(pb).cwiseMin(pc).cwiseMin(pd));
-    Box hi = box(pa.cwiseMax(pb).cwiseMax(pc).cwiseMax(pd));
-    bool clear = true;
-    face_index_.overlapping(lo, hi, [&](Id g) {
-      if (!clear || g == f) return;
-      const auto& w = faces_[g].v;
-      for (int i = 0; i < sides && clear; ++i)
-        clear = !segment_conflict(new_sides[i], dd, w[0], w[1], w[2]);
-    });
-    if (!clear) return false;
-    edge_index_.overlapping(lo, hi, [&](Id e) {
-      if (!clear) return;
-      for (int i = 0; i < faces && clear; ++i)
-        clear = !segment_conflict(edges_[e].a, edges_[e].b, new_faces[i][0], new_faces[i][1], dd);
-    });
-    if (!clear) return false;
-    // No front node inside the tetrahedron or on its boundary (other than its own vertices).
-    nodes_.overlapping(lo, hi, [&](Id v) {
-      if (!clear || v == a || v == b || v == c || v == d) return;
-      clear = predicates::point_in_tetrahedron(point(v).data(), pa.data(), pb.data(), pc.data(),
-                                               pd.data()) == predicates::Location::outside;
-    });
-    return clear;
+    const Box lo = box(pa.cwiseMin(pb).cwiseMin(pc).cwiseMin(pd));
+    const Box hi = box(pa.cwiseMax(pb).cwiseMax(pc).cwiseMax(pd));
+    for (const Near& g : near_) {
+      if (!meets(g, lo, hi)) continue;
+      const auto& w = g.v;
+      // No new side crosses a front face (the face itself aside).
+      if (g.face != f)
+        for (int i = 0; i < sides; ++i)
+          if (segment_conflict(new_sides[i], dd, w[0], w[1], w[2])) return false;
+      // No side of the front face crosses a new face. Each side is tested once, from the
+      // faces where it runs from the lower vertex to the higher: the front is a closed
+      // oriented surface (the boundary of what is left to mesh), so every side has faces in
+      // both directions, and they are all here (their boxes hold the side's).
+      for (int k = 0; k < 3; ++k) {
+        const Id u = w[k], v = w[(k + 1) % 3];
+        if (u > v) continue;
+        for (int i = 0; i < faces; ++i)
+          if (segment_conflict(u, v, new_faces[i][0], new_faces[i][1], dd)) return false;
+      }
+      // No front node inside the tetrahedron or on its boundary (other than its own vertices);
+      // each node tested from its first face only.
+      for (Id v : w) {
+        if (v == a || v == b || v == c || v == d) continue;
+        const Vec pv = point(v);
+        bool inside_box = true;
+        for (int i = 0; i < 3; ++i) inside_box = inside_box && pv[i] >= lo[i] && pv[i] <= hi[i];
+        if (inside_box && first_face_[v] == g.face &&
+            predicates::point_in_tetrahedron(pv.data(), pa.data(), pb.data(), pc.data(),
+                                             pd.data()) != predicates::Location::outside)
+          return false;
+      }
+    }
+    return true;
   }
 
   // The half-widths of the physical box that holds the normalized ball of radius r.
@@ -438,21 +450,22 @@ class Generator {
                   double spacing) const {
     const Vec c = t * (pc - m);
     const Vec reach = ball_box(t_inv, spacing);
-    bool near = false;
-    face_index_.overlapping(box(pc - reach), box(pc + reach), [&](Id g) {
-      if (near || g == f) return;
-      const auto& w = faces_[g].v;
+    const Box lo = box(pc - reach), hi = box(pc + reach);
+    for (const Near& g : near_) {
+      if (g.face == f || !meets(g, lo, hi)) continue;
+      const auto& w = g.v;
       const Vec x = t * (point(w[0]) - m), y = t * (point(w[1]) - m), z = t * (point(w[2]) - m);
       const std::array<double, 3> w3 = closest_on_triangle<3>(c, x, y, z);  // sources.hpp
-      near = (w3[0] * x + w3[1] * y + w3[2] * z - c).norm() < spacing;
-    });
-    return near;
+      if ((w3[0] * x + w3[1] * y + w3[2] * z - c).norm() < spacing) return true;
+    }
+    return false;
   }
 
   struct Candidate {
     double order;
     Id node;  // no_id: a new point
     Vec normalized;
+    Vec physical;
   };
 
   // Steps 1-6 for face f. widen > 0: the recovery search, over `widen` times the radius.
@@ -511,7 +524,7 @@ class Generator {
         order = -quality;  // recovery: the best-shaped tetrahedron first
       else if (quality < sliver)
         return;
-      candidates_.push_back({order, v, q});
+      candidates_.push_back({order, v, q, point(v)});
     });
     std::stable_sort(candidates_.begin(), candidates_.end(),
                      [](const Candidate& x, const Candidate& y) { return x.order < y.order; });
@@ -519,11 +532,33 @@ class Generator {
     const int heights = wide ? 9 : 3;
     for (int k = 0; k < heights; ++k) {
       const double s = wide ? 1.5 - 0.125 * k : 1.0 - 0.2 * k;
-      candidates_.push_back({0, no_id, s * p1});
+      candidates_.push_back({0, no_id, s * p1, m + t_inv * (s * p1)});  // step 6: T^-1
     }
-    for (const Candidate& cand : candidates_) {
+    // Step 5's search: the front faces whose boxes meet the box of the face and a candidate
+    // (for a new point, with the ball that near_front() looks in, of normalized radius 0.5 at
+    // most). First for the first candidate alone, which is accepted in most steps; when it is
+    // not, once for all the others. A search per test, as 17.4.4 has it, looked at the same
+    // faces up to a dozen times per step.
+    const Box face_lo = box(pa.cwiseMin(pb).cwiseMin(pc));
+    const Box face_hi = box(pa.cwiseMax(pb).cwiseMax(pc));
+    const Vec crowd = ball_box(t_inv, 0.5);
+    auto widen_by = [&](Box& lo, Box& hi, const Candidate& cand) {
+      const Vec r = cand.node == no_id ? crowd : Vec::Zero();
+      for (int i = 0; i < 3; ++i) {
+        lo[i] = std::min(lo[i], cand.physical[i] - r[i]);
+        hi[i] = std::max(hi[i], cand.physical[i] + r[i]);
+      }
+    };
+    for (std::size_t k = 0; k < candidates_.size(); ++k) {
+      const Candidate& cand = candidates_[k];
+      if (k < 2) {
+        Box lo = face_lo, hi = face_hi;
+        for (std::size_t j = k; j < (k == 0 ? 1 : candidates_.size()); ++j)
+          widen_by(lo, hi, candidates_[j]);
+        gather(lo, hi);
+      }
       if (cand.node != no_id) {
-        if (consistent(f, point(cand.node), cand.node)) {
+        if (consistent(f, cand.physical, cand.node)) {
           ++stats_.existing_node_chosen;
           accept(f, cand.node);
           return true;
@@ -537,8 +572,7 @@ class Generator {
       bool crowded = false;
       for (const Vec& q : nearby_) crowded = crowded || (q - cand.normalized).norm() < spacing;
       if (crowded) continue;
-      // Step 6: back to physical space with T^-1.
-      const Vec pd = m + t_inv * cand.normalized;
+      const Vec& pd = cand.physical;
       if (near_front(f, pd, m, t, t_inv, spacing)) continue;
       if (consistent(f, pd, no_id)) {
         const Id d = add_vertex(pd);
@@ -617,6 +651,9 @@ class Generator {
       if (predicates::orient3d(point(v[0]).data(), point(v[1]).data(), point(v[2]).data(),
                                p.data()) <= 0)
         return false;
+      const Vec pa = point(v[0]), pb = point(v[1]), pc = point(v[2]);
+      gather(box(pa.cwiseMin(pb).cwiseMin(pc).cwiseMin(p)),
+             box(pa.cwiseMax(pb).cwiseMax(pc).cwiseMax(p)));
       if (!consistent(f, p, no_id)) return false;
     }
     const Id d = add_vertex(p);
@@ -772,23 +809,23 @@ class Generator {
   const Aft3Options& options_;
   Mesh3 mesh_;
   std::vector<Face> faces_;
-  std::vector<Edge> edges_;
-  std::unordered_map<std::uint64_t, Id> edge_of_;
   std::vector<Id> neighbours_;
   std::vector<bool> alive_cell_;
   std::size_t live_cells_ = 0;
   std::vector<Id> first_face_;  // per vertex: the first front face that has it
   std::vector<int> degree_;     // per vertex: the front faces that have it
   Id first_interior_ = 0;
-  // Front nodes, faces and sides for the searches of steps 2 and 5 (17.4.4 keeps one tree for
-  // the faces and one for the sides; the nodes have a third).
+  // Front nodes and faces for the searches of steps 2 and 5. 17.4.4 keeps one tree for the
+  // faces and one for the sides; here the faces' index serves for the sides too (every front
+  // side is a side of a front face, see consistent()), and the nodes have their own.
   using NodeIndex =
       std::conditional_t<std::is_same_v<Index, BucketGrid<3>>, BucketGrid<3, true>, Index>;
   NodeIndex nodes_;
-  Index face_index_, edge_index_;
+  Index face_index_;
   std::vector<Candidate> candidates_;
   std::vector<Vec> nearby_;
-  std::vector<Id> free_faces_, free_edges_;
+  std::vector<Near> near_;
+  std::vector<Id> free_faces_;
   std::uint64_t queued_ = 0;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap_;
   Aft3Stats stats_;
