@@ -13,7 +13,6 @@ namespace aftmesh::predicates {
 namespace {
 
 constexpr double epsilon = 0x1p-53;  // half an ulp of 1: the unit round-off
-constexpr double orient3d_bound = (7.0 + 56.0 * epsilon) * epsilon;
 
 // Error-free transformations. Each writes a + b (or a * b) as x + y exactly, |y| <= ulp(x)/2.
 inline void two_sum(double a, double b, double& x, double& y) {
@@ -250,20 +249,11 @@ Location locate_2d(const double* p, const double* a, const double* b, const doub
 
 }  // namespace
 
-double orient3d(const double* a, const double* b, const double* c, const double* d) {
-  // Shewchuk's orient3d(a, b, c, d) is det[a-d; b-d; c-d], the opposite sign of ours.
+namespace detail {
+double orient3d_slow(const double* a, const double* b, const double* c, const double* d) {
   const double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
   const double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
   const double adz = a[2] - d[2], bdz = b[2] - d[2], cdz = c[2] - d[2];
-  const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
-  const double cdxady = cdx * ady, adxcdy = adx * cdy;
-  const double adxbdy = adx * bdy, bdxady = bdx * ady;
-  const double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
-  const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * std::abs(adz) +
-                           (std::abs(cdxady) + std::abs(adxcdy)) * std::abs(bdz) +
-                           (std::abs(adxbdy) + std::abs(bdxady)) * std::abs(cdz);
-  const double bound = orient3d_bound * permanent;
-  if (det > bound || -det > bound) return -det;
   // Exact zeros without the expansions (about 20 times slower), both common in meshes: four
   // points on a plane x, y or z = constant (the three differences along that axis are exactly
   // zero, so is the determinant), and a repeated point (faces that share a vertex).
@@ -276,6 +266,7 @@ double orient3d(const double* a, const double* b, const double* c, const double*
   if (same(a, b) || same(a, c) || same(a, d) || same(b, c) || same(b, d) || same(c, d)) return 0;
   return -shewchuk_orient3d_exact(a, b, c, d);
 }
+}  // namespace detail
 
 Contact segment_segment_2d(const double* a, const double* b, const double* c, const double* d) {
   if (same_point2(a, b) || same_point2(c, d)) {

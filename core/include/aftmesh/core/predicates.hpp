@@ -17,6 +17,9 @@ namespace detail {
 double orient2d_exact(const double* a, const double* b, const double* c);
 inline constexpr double unit_roundoff = 0x1p-53;
 inline constexpr double orient2d_bound = (3.0 + 16.0 * unit_roundoff) * unit_roundoff;
+inline constexpr double orient3d_bound = (7.0 + 56.0 * unit_roundoff) * unit_roundoff;
+// orient3d past its filter: exact zeros of axis-aligned and repeated points, else expansions.
+double orient3d_slow(const double* a, const double* b, const double* c, const double* d);
 }  // namespace detail
 
 // > 0 when a, b, c turn counter-clockwise, < 0 clockwise, 0 exactly when collinear.
@@ -38,8 +41,24 @@ inline double orient2d(const double* a, const double* b, const double* c) {
 
 // > 0 when d lies on the side of plane (a, b, c) that (b-a)x(c-a) points to, i.e. when the
 // tetrahedron (a, b, c, d) is positively oriented; 0 exactly when coplanar. The magnitude
-// approximates six times the signed volume.
-double orient3d(const double* a, const double* b, const double* c, const double* d);
+// approximates six times the signed volume. The filter is inline, as orient2d's: the 3D
+// generator calls it about 10^8 times per 10^6 tetrahedra.
+inline double orient3d(const double* a, const double* b, const double* c, const double* d) {
+  // Shewchuk's orient3d(a, b, c, d) is det[a-d; b-d; c-d], the opposite sign of ours.
+  const double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
+  const double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
+  const double adz = a[2] - d[2], bdz = b[2] - d[2], cdz = c[2] - d[2];
+  const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+  const double cdxady = cdx * ady, adxcdy = adx * cdy;
+  const double adxbdy = adx * bdy, bdxady = bdx * ady;
+  const double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+  const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * std::abs(adz) +
+                           (std::abs(cdxady) + std::abs(adxcdy)) * std::abs(bdz) +
+                           (std::abs(adxbdy) + std::abs(bdxady)) * std::abs(cdz);
+  const double bound = detail::orient3d_bound * permanent;
+  if (det > bound || -det > bound) return -det;
+  return detail::orient3d_slow(a, b, c, d);
+}
 
 inline int sign(double x) { return (x > 0) - (x < 0); }
 
