@@ -163,17 +163,17 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "| H | boundary faces | vertices | tetrahedra | check (s) | front (s) | improve (s) | "
-      "total (s) | us per tetrahedron | retries | cavities | re-frontings | min dihedral "
+      "total (s) | us per tetrahedron | retries (skipped) | cavities | re-frontings | min dihedral "
       "(before) | mean ratio (before) | sides in band (before) |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Run& r : runs)
     std::printf(
-        "| %.4f | %zu | %zu | %zu | %.3f | %.3f | %.3f | %.3f | %.2f | %zu | %zu | %zu | "
+        "| %.4f | %zu | %zu | %zu | %.3f | %.3f | %.3f | %.3f | %.2f | %zu (%zu) | %zu | %zu | "
         "%.2f (%.2f) | %.3f (%.3f) | %.1f%% (%.1f%%) |\n",
         r.h, r.faces, r.nv, r.ne, r.check, r.front, r.improve, r.total,
-        1e6 * r.total / double(r.ne), r.stats.retries, r.stats.cavities, r.stats.refronts,
-        r.quality.min_angle, r.before.min_angle, r.quality.mean_quality, r.before.mean_quality,
-        100 * r.quality.side_lengths.in_band_fraction(),
+        1e6 * r.total / double(r.ne), r.stats.retries, r.stats.retries_skipped, r.stats.cavities,
+        r.stats.refronts, r.quality.min_angle, r.before.min_angle, r.quality.mean_quality,
+        r.before.mean_quality, 100 * r.quality.side_lengths.in_band_fraction(),
         100 * r.before.side_lengths.in_band_fraction());
   // Least squares on log-log axes: log t = log a + b log NE.
   double sx = 0, sy = 0, sxx = 0, sxy = 0;

@@ -87,7 +87,8 @@ class Generator {
       : field_(field),
         options_(options),
         nodes_(make_index<NodeIndex>(front)),
-        face_index_(make_index<Index>(front)) {
+        face_index_(make_index<Index>(front)),
+        changes_(make_index<Changes>(front)) {
     for (const Vec& p : front.points) add_vertex(p);
     first_interior_ = mesh_.num_verts();
     for (std::size_t i = 0; i < front.faces.size(); ++i) {
@@ -111,7 +112,16 @@ class Generator {
                     ") was reached");
           return result;
         }
-        if (step(f, 0)) continue;
+        // A face that failed is retried only where the front has changed since: the same step
+        // on the same front would fail again (nothing else it reads changes).
+        const Face& tried = faces_[f];
+        const bool same_front = tried.attempts > 0 &&
+                                !changes_.since(tried.region_lo, tried.region_hi, tried.failed_at);
+        if (same_front) {
+          ++stats_.retries_skipped;
+        } else if (step(f, 0)) {
+          continue;
+        }
         Face& face = faces_[f];
         if (++face.attempts < options_.max_attempts) {
           ++stats_.retries;
@@ -149,6 +159,65 @@ class Generator {
     int attempts = 0;
     bool alive = true;
     std::uint64_t stamp = 0;
+    // The last failed step (attempts > 0): the clock of changes_ then, and the box of all that
+    // the step read (nodes, faces, candidates).
+    std::uint64_t failed_at = 0;
+    Box region_lo{}, region_hi{};
+  };
+  // When the front last changed, over a grid of cells: add_face and remove_face stamp the
+  // cells that a face's box meets with a clock that counts them.
+  class Changes {
+   public:
+    Changes(const Box& lo, const Box& hi, double cell) : origin_(lo) {
+      double h = cell > 0 ? cell : 1.0;
+      for (;;) {
+        std::size_t total = 1;
+        for (int k = 0; k < 3; ++k) {
+          n_[k] = std::max<long>(1, long(std::ceil(std::max(hi[k] - lo[k], 0.0) / h)));
+          total *= std::size_t(n_[k]);
+        }
+        if (total <= (std::size_t(1) << 20)) {
+          stamp_.assign(total, 0);
+          break;
+        }
+        h *= 1.5;
+      }
+      inv_h_ = 1 / h;
+    }
+    std::uint64_t now() const { return clock_; }
+    void touch(const Box& lo, const Box& hi) {
+      ++clock_;
+      visit(lo, hi, [&](std::uint64_t& s) {
+        s = clock_;
+        return false;
+      });
+    }
+    bool since(const Box& lo, const Box& hi, std::uint64_t t) {
+      return visit(lo, hi, [&](std::uint64_t& s) { return s > t; });
+    }
+
+   private:
+    long index(double x, int k) const {
+      const double t = (x - origin_[k]) * inv_h_;
+      if (!(t > 0)) return 0;
+      return std::min(long(t), n_[k] - 1);
+    }
+    // f(stamp) over the cells that [lo, hi] meets, until it returns true.
+    template <class F>
+    bool visit(const Box& lo, const Box& hi, F&& f) {
+      std::array<long, 3> a, b;
+      for (int k = 0; k < 3; ++k) a[k] = index(lo[k], k), b[k] = index(hi[k], k);
+      for (long z = a[2]; z <= b[2]; ++z)
+        for (long y = a[1]; y <= b[1]; ++y)
+          for (long x = a[0]; x <= b[0]; ++x)
+            if (f(stamp_[std::size_t((z * n_[1] + y) * n_[0] + x)])) return true;
+      return false;
+    }
+    Box origin_;
+    double inv_h_ = 1;
+    std::array<long, 3> n_{};
+    std::uint64_t clock_ = 0;
+    std::vector<std::uint64_t> stamp_;
   };
   // A front face near the face being advanced, gathered once per step (see step()).
   struct Near {
@@ -231,6 +300,7 @@ class Generator {
     face.v = v;
     face.behind = behind;
     face.attempts = 0;
+    face.failed_at = 0;
     face.alive = true;
     face.key = face_key(v);
     face.stamp = ++queued_;
@@ -246,12 +316,17 @@ class Generator {
       if (degree_[v[k]]++ == 0) nodes_.insert(v[k], box(p), box(p));
     }
     face_index_.insert(f, lo, hi);
+    changes_.touch(lo, hi);
     heap_.push({face.key, f, face.stamp});
   }
 
   void remove_face(Id f) {
     Face& face = faces_[f];
     face.alive = false;
+    {
+      const Vec a = point(face.v[0]), b = point(face.v[1]), c = point(face.v[2]);
+      changes_.touch(box(a.cwiseMin(b).cwiseMin(c)), box(a.cwiseMax(b).cwiseMax(c)));
+    }
     for (int k = 0; k < 3; ++k) {
       const Id v = face.v[k];
       for (Id* link = &first_face_[v]; *link != no_id;) {
@@ -507,6 +582,7 @@ class Generator {
     const double reach = wide ? 1.05 * (1.5 * height + delta1) * widen
                               : 1.05 * (height + std::max(node_radius * delta1, 0.5));
     const Vec radius = ball_box(t_inv, reach);
+    Box region_lo = box(m - radius), region_hi = box(m + radius);
     candidates_.clear();
     nearby_.clear();
     nodes_.overlapping(box(m - radius), box(m + radius), [&](Id v) {
@@ -581,6 +657,16 @@ class Generator {
         return true;
       }
     }
+    // What this failure depended on, for the retries (run()).
+    for (int i = 0; i < 3; ++i) {
+      region_lo[i] = std::min(region_lo[i], face_lo[i]);
+      region_hi[i] = std::max(region_hi[i], face_hi[i]);
+    }
+    for (const Candidate& cand : candidates_) widen_by(region_lo, region_hi, cand);
+    Face& face = faces_[f];
+    face.failed_at = changes_.now();
+    face.region_lo = region_lo;
+    face.region_hi = region_hi;
     return false;
   }
 
@@ -822,6 +908,7 @@ class Generator {
       std::conditional_t<std::is_same_v<Index, BucketGrid<3>>, BucketGrid<3, true>, Index>;
   NodeIndex nodes_;
   Index face_index_;
+  Changes changes_;
   std::vector<Candidate> candidates_;
   std::vector<Vec> nearby_;
   std::vector<Near> near_;

@@ -45,6 +45,8 @@ struct Aft3Options {
 struct Aft3Stats {
   std::size_t steps = 0, retries = 0, recoveries = 0, refronts = 0, removed = 0, cavities = 0;
   std::size_t existing_node_chosen = 0, new_node_chosen = 0;
+  // Retries not tried: the front near the face had not changed since it failed (of `retries`).
+  std::size_t retries_skipped = 0;
 };
 
 struct Aft3Result {
