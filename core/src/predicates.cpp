@@ -296,6 +296,10 @@ Contact segment_segment_2d(const double* a, const double* b, const double* c, co
 
 Contact segment_triangle_3d(const double* p, const double* q, const double* a, const double* b,
                             const double* c) {
+  // Both ends strictly on one side of the plane first: the common case, decided without the
+  // projection (a degenerate triangle gives s = t = 0, so it never ends here).
+  const int s = sign(orient3d(a, b, c, p)), t = sign(orient3d(a, b, c, q));
+  if (s == t && s != 0) return Contact::none;
   int i, j;
   if (!projection_axes(a, b, c, i, j)) {
     // A degenerate triangle has no interior: only its sides can be touched.
@@ -306,8 +310,6 @@ Contact segment_triangle_3d(const double* p, const double* q, const double* a, c
                       std::min(Contact::touching, segment_segment_3d(p, q, v[e], v[(e + 1) % 3])));
     return best;
   }
-  const int s = sign(orient3d(a, b, c, p)), t = sign(orient3d(a, b, c, q));
-  if (s == t && s != 0) return Contact::none;
   if (s == 0 && t == 0) {  // coplanar: decide in a projection that keeps the plane's shape
     const Point2 P = project(p, i, j), Q = project(q, i, j);
     const Point2 A = project(a, i, j), B = project(b, i, j), C = project(c, i, j);

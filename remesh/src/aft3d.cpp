@@ -223,6 +223,7 @@ class Generator {
   struct Near {
     Id face;
     std::array<Id, 3> v;
+    std::array<Vec, 3> p;  // its vertices' points
     Box lo, hi;
   };
 
@@ -248,9 +249,9 @@ class Generator {
     }
   }
 
-  // A new point under test is not a vertex yet: it is read as vertex probe_id.
+  // A new point under test is not a vertex yet: its id in the tests of step 5.
   static constexpr Id probe_id = no_id - 1;
-  Vec point(Id v) const { return v == probe_id ? probe_point_ : Vec(mesh_.point(v)); }
+  Vec point(Id v) const { return Vec(mesh_.point(v)); }
   static Box box(const Vec& p) { return {p.x(), p.y(), p.z()}; }
 
   Id add_vertex(const Vec& p) {
@@ -361,14 +362,9 @@ class Generator {
     near_.clear();
     face_index_.overlapping(lo, hi, [&](Id g) {
       const auto& w = faces_[g].v;
-      Near n{g, w, box(point(w[0])), box(point(w[0]))};
-      for (int k = 1; k < 3; ++k) {
-        const Vec p = point(w[k]);
-        for (int i = 0; i < 3; ++i) {
-          n.lo[i] = std::min(n.lo[i], p[i]);
-          n.hi[i] = std::max(n.hi[i], p[i]);
-        }
-      }
+      Near n{g, w, {point(w[0]), point(w[1]), point(w[2])}, {}, {}};
+      n.lo = box(n.p[0].cwiseMin(n.p[1]).cwiseMin(n.p[2]));
+      n.hi = box(n.p[0].cwiseMax(n.p[1]).cwiseMax(n.p[2]));
       near_.push_back(n);
     });
   }
@@ -411,45 +407,39 @@ class Generator {
   }
 
   // Does the segment u-v meet triangle (x, y, z) anywhere but at the vertices they share?
-  bool segment_conflict(Id u, Id v, Id x, Id y, Id z) const {
+  // The points come with the ids; callers test the boxes first (they are disjoint for most
+  // pairs, as in aft2d.cpp).
+  static bool segment_conflict(Id u, Id v, const Vec& pu, const Vec& pv, Id x, Id y, Id z,
+                               const Vec& px, const Vec& py, const Vec& pz) {
     const int shared = (u == x || u == y || u == z) + (v == x || v == y || v == z);
     if (shared == 2) return false;  // an edge of the triangle
-    const Vec pu = point(u), pv = point(v), px = point(x), py = point(y), pz = point(z);
-    if (shared == 0) {
-      for (int k = 0; k < 3; ++k)  // disjoint boxes first, as in aft2d.cpp
-        if (std::max(pu[k], pv[k]) < std::min({px[k], py[k], pz[k]}) ||
-            std::min(pu[k], pv[k]) > std::max({px[k], py[k], pz[k]}))
-          return false;
+    if (shared == 0)
       return predicates::segment_triangle_3d(pu.data(), pv.data(), px.data(), py.data(),
                                              pz.data()) != predicates::Contact::none;
-    }
     // One shared vertex s: the segment meets the triangle beyond s only when its other end o
     // lies in the triangle's plane, inside the closed angle of the triangle at s.
     const bool u_shared = u == x || u == y || u == z;
     const Id s = u_shared ? u : v;
-    const Vec po = u_shared ? pv : pu;
-    const Vec ps = point(s);
-    Vec p, q;  // the triangle's other two vertices
-    if (s == x)
-      p = py, q = pz;
-    else if (s == y)
-      p = pz, q = px;
-    else
-      p = px, q = py;
+    const Vec& po = u_shared ? pv : pu;
+    const Vec& ps = u_shared ? pu : pv;
+    const Vec& p = s == x ? py : s == y ? pz : px;  // the triangle's other two vertices
+    const Vec& q = s == x ? pz : s == y ? px : py;
     if (predicates::orient3d(ps.data(), p.data(), q.data(), po.data()) != 0) return false;
-    // A point off the plane (rounded, but off it): the planes through s-p and s-q and it cut
-    // the triangle's plane exactly along those lines, so the signs below are exact.
-    const Vec n = (p - ps).cross(q - ps);
-    const Vec lift = ps + n / n.norm() * (p - ps).norm();
-    using predicates::orient3d;
+    // Coplanar: in the projection onto a coordinate plane where the triangle keeps its area
+    // the orientations are exact (each is a component of the 3D cross product), so o lies in
+    // the closed angle at s when it is on q's side of line s-p (or on it) and on p's side of
+    // line s-q (or on it).
+    using predicates::orient2d;
     using predicates::sign;
-    const bool beside_sp = sign(orient3d(ps.data(), p.data(), lift.data(), po.data())) *
-                               sign(orient3d(ps.data(), p.data(), lift.data(), q.data())) >=
-                           0;
-    const bool beside_sq = sign(orient3d(ps.data(), q.data(), lift.data(), po.data())) *
-                               sign(orient3d(ps.data(), q.data(), lift.data(), p.data())) >=
-                           0;
-    return beside_sp && beside_sq;
+    static constexpr int keep[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+    for (const auto& k : keep) {
+      const double s2[2] = {ps[k[0]], ps[k[1]]}, p2[2] = {p[k[0]], p[k[1]]};
+      const double q2[2] = {q[k[0]], q[k[1]]}, o2[2] = {po[k[0]], po[k[1]]};
+      const int turn = sign(orient2d(s2, p2, q2));
+      if (turn == 0) continue;  // the triangle is an edge in this projection
+      return sign(orient2d(s2, p2, o2)) * turn >= 0 && sign(orient2d(s2, o2, q2)) * turn >= 0;
+    }
+    return false;  // unreachable for a triangle of positive area
   }
 
   // Step 5: the tetrahedron (a, b, c, d) on face f is consistent with the front. near_ holds
@@ -464,31 +454,52 @@ class Generator {
     // The new sides (those not on the front already) and the new faces (those that do not
     // close a front face; one that would close a face of the same orientation would put the
     // tetrahedron behind it).
-    std::array<Id, 3> new_sides;
+    // Each with its box: most pairs tested below have disjoint boxes.
+    const std::array<Id, 3> abc{a, b, c};
+    const std::array<const Vec*, 3> pabc{&pa, &pb, &pc};
+    std::array<int, 3> new_sides;  // k: the side from abc[k] to d
+    std::array<Box, 3> side_lo, side_hi;
     int sides = 0;
-    for (Id v : {a, b, c})
-      if (d == no_id || !is_front_edge(v, d)) new_sides[sides++] = v;
-    std::array<std::array<Id, 2>, 3> new_faces;  // with d
+    for (int k = 0; k < 3; ++k)
+      if (d == no_id || !is_front_edge(abc[k], d)) {
+        side_lo[sides] = box(pabc[k]->cwiseMin(pd));
+        side_hi[sides] = box(pabc[k]->cwiseMax(pd));
+        new_sides[sides++] = k;
+      }
+    std::array<int, 3> new_faces;  // k: the face abc[k], abc[k + 1], d
+    std::array<Box, 3> face_lo, face_hi;
     int faces = 0;
-    for (const auto& [x, y] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
+    for (int k = 0; k < 3; ++k) {
+      const Id x = abc[k], y = abc[(k + 1) % 3];
       const Id twin = d == no_id ? no_id : find_face(x, y, d);
       if (twin == no_id) {
-        new_faces[faces++] = {x, y};
+        const Vec& px = *pabc[k];
+        const Vec& py = *pabc[(k + 1) % 3];
+        face_lo[faces] = box(px.cwiseMin(py).cwiseMin(pd));
+        face_hi[faces] = box(px.cwiseMax(py).cwiseMax(pd));
+        new_faces[faces++] = k;
       } else if (same_orientation(twin, x, y)) {
         return false;
       }
     }
     const Id dd = d == no_id ? probe_id : d;
-    probe_point_ = pd;
     const Box lo = box(pa.cwiseMin(pb).cwiseMin(pc).cwiseMin(pd));
     const Box hi = box(pa.cwiseMax(pb).cwiseMax(pc).cwiseMax(pd));
+    auto disjoint = [](const Box& lo1, const Box& hi1, const Box& lo2, const Box& hi2) {
+      return lo1[0] > hi2[0] || lo2[0] > hi1[0] || lo1[1] > hi2[1] || lo2[1] > hi1[1] ||
+             lo1[2] > hi2[2] || lo2[2] > hi1[2];
+    };
     for (const Near& g : near_) {
       if (!meets(g, lo, hi)) continue;
       const auto& w = g.v;
       // No new side crosses a front face (the face itself aside).
       if (g.face != f)
-        for (int i = 0; i < sides; ++i)
-          if (segment_conflict(new_sides[i], dd, w[0], w[1], w[2])) return false;
+        for (int i = 0; i < sides; ++i) {
+          if (disjoint(side_lo[i], side_hi[i], g.lo, g.hi)) continue;
+          const int k = new_sides[i];
+          if (segment_conflict(abc[k], dd, *pabc[k], pd, w[0], w[1], w[2], g.p[0], g.p[1], g.p[2]))
+            return false;
+        }
       // No side of the front face crosses a new face. Each side is tested once, from the
       // faces where it runs from the lower vertex to the higher: the front is a closed
       // oriented surface (the boundary of what is left to mesh), so every side has faces in
@@ -496,14 +507,22 @@ class Generator {
       for (int k = 0; k < 3; ++k) {
         const Id u = w[k], v = w[(k + 1) % 3];
         if (u > v) continue;
-        for (int i = 0; i < faces; ++i)
-          if (segment_conflict(u, v, new_faces[i][0], new_faces[i][1], dd)) return false;
+        const Vec &pu = g.p[k], &pv = g.p[(k + 1) % 3];
+        const Box edge_lo = box(pu.cwiseMin(pv)), edge_hi = box(pu.cwiseMax(pv));
+        for (int i = 0; i < faces; ++i) {
+          if (disjoint(edge_lo, edge_hi, face_lo[i], face_hi[i])) continue;
+          const int j = new_faces[i];
+          if (segment_conflict(u, v, pu, pv, abc[j], abc[(j + 1) % 3], dd, *pabc[j],
+                               *pabc[(j + 1) % 3], pd))
+            return false;
+        }
       }
       // No front node inside the tetrahedron or on its boundary (other than its own vertices);
       // each node tested from its first face only.
-      for (Id v : w) {
+      for (int k = 0; k < 3; ++k) {
+        const Id v = w[k];
         if (v == a || v == b || v == c || v == d) continue;
-        const Vec pv = point(v);
+        const Vec& pv = g.p[k];
         bool inside_box = true;
         for (int i = 0; i < 3; ++i) inside_box = inside_box && pv[i] >= lo[i] && pv[i] <= hi[i];
         if (inside_box && first_face_[v] == g.face &&
@@ -528,8 +547,7 @@ class Generator {
     const Box lo = box(pc - reach), hi = box(pc + reach);
     for (const Near& g : near_) {
       if (g.face == f || !meets(g, lo, hi)) continue;
-      const auto& w = g.v;
-      const Vec x = t * (point(w[0]) - m), y = t * (point(w[1]) - m), z = t * (point(w[2]) - m);
+      const Vec x = t * (g.p[0] - m), y = t * (g.p[1] - m), z = t * (g.p[2] - m);
       const std::array<double, 3> w3 = closest_on_triangle<3>(c, x, y, z);  // sources.hpp
       if ((w3[0] * x + w3[1] * y + w3[2] * z - c).norm() < spacing) return true;
     }
@@ -917,7 +935,6 @@ class Generator {
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap_;
   Aft3Stats stats_;
   Id hint_ = no_id;
-  mutable Vec probe_point_;  // the new point under test
 };
 
 // The ratio of the largest to the smallest spacing (det T^(-1/3)) the field asks for, sampled
