@@ -64,6 +64,36 @@ TEST(BucketGrid, Points2dMatchBruteForce) { grid_against_brute_force<2, true>(0.
 TEST(BucketGrid, Points3dMatchBruteForce) { grid_against_brute_force<3, true>(0.05, 15); }
 TEST(BucketGrid, CoarseCellsStillExact) { grid_against_brute_force<2>(0.5, 13); }
 
+// Many boxes in one bucket (several chunks), erased in an order unlike the insertion, then the
+// chunks reused: every query sees exactly the live boxes.
+TEST(BucketGrid, CrowdedBucketEmptiedAndRefilled) {
+  BucketGrid<3> grid({0, 0, 0}, {1, 1, 1}, 0.5);
+  std::vector<Id> live;
+  auto found = [&] {
+    std::vector<Id> ids;
+    grid.overlapping({0.1, 0.1, 0.1}, {0.2, 0.2, 0.2}, [&](Id i) { ids.push_back(i); });
+    std::sort(ids.begin(), ids.end());
+    return ids;
+  };
+  for (int round = 0; round < 2; ++round) {
+    for (Id i = 0; i < 100; ++i) {
+      const double x = 0.1 + 0.001 * i;
+      grid.insert(i, {x, x, x}, {x, x, x});
+      live.push_back(i);
+    }
+    EXPECT_EQ(found(), live);
+    for (Id i = 0; i < 100; i += 3) ASSERT_TRUE(grid.erase(i));  // from the oldest chunks
+    live.erase(std::remove_if(live.begin(), live.end(), [](Id i) { return i % 3 == 0; }),
+               live.end());
+    EXPECT_EQ(found(), live);
+    for (Id i : live) ASSERT_TRUE(grid.erase(i));
+    live.clear();
+    EXPECT_TRUE(found().empty());
+    EXPECT_EQ(grid.size(), 0u);
+    EXPECT_FALSE(grid.erase(5));
+  }
+}
+
 TEST(BucketGrid, CapsTheNumberOfCells) {
   BucketGrid<3> grid({0, 0, 0}, {1, 1, 1}, 1e-6, 1000);
   grid.insert(0, {0.5, 0.5, 0.5}, {0.5, 0.5, 0.5});
