@@ -460,7 +460,7 @@ void add_adapt_command(CLI::App& app, Run& run) {
                   "repeated")
       ->required()
       ->delimiter(',')
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number);
   cmd->add_option("--format", o->format,
                   "The file format the solver reads and writes: xdmf (default), h5, msh, mesh "
                   "or cgns");

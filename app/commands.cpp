@@ -118,7 +118,7 @@ void add_mesh_command(CLI::App& app, Run& run) {
   cmd->add_option("--size", o->size,
                   "Override the spacing with a uniform isotropic size H (surfaces: without it "
                   "the sizes grow inward from the boundary triangles')")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number);
   cmd->add_option("--control", o->control,
                   "Mesh control file (docs/mesh_control.md): the spacing as a constant or a "
                   "background mesh, with sources; for a surface, sources alone refine the sizes "
@@ -126,7 +126,7 @@ void add_mesh_command(CLI::App& app, Run& run) {
       ->excludes("--size");
   cmd->add_option("--max-elements", o->max_elements,
                   "Refuse a size field that asks for more elements than this (default 5e7)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number);
   cmd->add_flag("--timings", o->timings,
                 "Print the time of each stage and the generator's counts on stdout");
   cmd->callback([o, &run] {
@@ -214,7 +214,7 @@ void add_quality_command(CLI::App& app, Run& run) {
   CLI::Option* size =
       cmd->add_option("--size", o->size, "Measure against a uniform isotropic size H")
           ->type_name("H")
-          ->check(CLI::PositiveNumber);
+          ->check(positive_number);
   cmd->add_option("--metric", o->metric,
                   "Measure in the metric of a mesh control file (docs/mesh_control.md) or of a "
                   "2D domain file's spacing")
@@ -300,6 +300,7 @@ void add_plot_command(CLI::App& app, Run& run) {
   cmd->add_option("-o,--output", o->output, "Picture to write (.png, .svg or .pdf)")->required();
   cmd->add_option("--width", o->plot.width, "Width in pixels")
       ->default_val(1200)
+      ->check(finite_number)
       ->check(CLI::Range(100, 20000));
   cmd->add_option("--title", o->plot.title, "Title drawn above the mesh");
   cmd->add_option("--window", o->plot.window,

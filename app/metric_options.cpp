@@ -1,5 +1,7 @@
 #include "metric_options.hpp"
 
+#include "commands.hpp"
+
 #include <aftmesh/core/error.hpp>
 
 #include <cmath>
@@ -28,20 +30,22 @@ CLI::Option* add_metric_options(CLI::App* cmd, MetricCliOptions& o) {
           ->delimiter(',');
   auto* complexity =
       cmd->add_option("--complexity", o.complexity, "Target complexity N (about N vertices)")
-          ->check(CLI::PositiveNumber);
+          ->check(positive_number);
   auto* error = cmd->add_option("--error", o.error,
                                 "Target Lp interpolation error, relative to each field's range")
-                    ->check(CLI::PositiveNumber);
+                    ->check(positive_number);
   complexity->excludes(error);
   cmd->add_option("--norm", o.norm, "The Lp norm of the error: 1, 2 (default) or inf");
   cmd->add_option("--hmin", o.h_min, "Smallest size (default: 1e-7 x the domain's diameter)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number);
   cmd->add_option("--hmax", o.h_max, "Largest size (default: the domain's diameter)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number);
   cmd->add_option("--max-aspect", o.max_aspect, "Largest aspect ratio (default 1e6)")
+      ->check(finite_number)
       ->check(CLI::Range(1.0, 1e12));
   cmd->add_option("--gradation", o.gradation,
                   "Bound the size growth per unit metric length by this factor (e.g. 1.5)")
+      ->check(finite_number)
       ->check(CLI::Range(1.0, 1e6));
   cmd->add_flag("--smooth", o.smooth,
                 "Fit a smoothed log-metric field with Ceres before the gradation");

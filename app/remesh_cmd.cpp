@@ -230,10 +230,11 @@ void add_remesh_command(CLI::App& app, Run& run) {
   metric->excludes(analytic);
   cmd->add_option("--metric-scale", o->analytic_scale,
                   "Divide the analytic metric's sizes by S (4: the refined variant)")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number)
       ->needs(analytic);
   cmd->add_option("--passes", o->passes,
                   "With --metric-analytic: remesh K times, each pass on the previous mesh")
+      ->check(finite_number)
       ->check(CLI::Range(1, 100))
       ->needs(analytic);
   add_transfer_option(cmd, o->transfer);
@@ -241,10 +242,11 @@ void add_remesh_command(CLI::App& app, Run& run) {
                 "Follow the old boundary by a spline through its nodes (curved boundaries)");
   cmd->add_option("--corner-angle", o->corner_angle,
                   "A boundary node where the boundary turns more than DEG is kept (default 30)")
+      ->check(finite_number)
       ->check(CLI::Range(0.0, 180.0));
   cmd->add_option("--max-elements", o->max_elements,
                   "Refuse a metric that asks for more triangles than this (default 5e7)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number);
   cmd->add_option("--json", o->json, "Write the report as JSON to FILE ('-': stdout)")
       ->type_name("FILE");
   cmd->add_option("-o,--output", o->output,

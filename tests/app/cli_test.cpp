@@ -95,6 +95,32 @@ TEST(Cli, MeshRefusesARunawaySizeField) {
   EXPECT_EQ(r.code, 0) << r.err;
 }
 
+// Degenerate numbers for sizes and limits (#11 point 3): NaN, infinities, zero, negatives and
+// text are refused before any work, by a message naming the option and the value; nothing is
+// written. (CLI11's PositiveNumber let NaN through and meshed with it.)
+TEST(Cli, OptionsRefuseNanInfiniteAndNonPositiveNumbers) {
+  const std::string out = temp("never-degenerate.mesh");
+  std::filesystem::remove(out);
+  const std::pair<const char*, const char*> cases[] = {
+      {"--size nan", "--size: must be a finite number, got nan"},
+      {"--size inf", "--size: must be a finite number, got inf"},
+      {"--size -inf", "--size: must be a finite number, got -inf"},
+      {"--size 0", "--size: must be greater than 0, got 0"},
+      {"--size -0.1", "--size: must be greater than 0, got -0.1"},
+      {"--size abc", "--size: not a number: abc"},
+      {"--max-elements nan", "--max-elements: must be a finite number, got nan"},
+  };
+  for (const auto& [option, message] : cases)
+    for (const char* input : {"/square/domain.json", "/cube/surface.mesh"}) {
+      const Result r =
+          run(std::string("mesh ") + AFTMESH_CASES + input + " " + option + " -o " + out);
+      EXPECT_EQ(r.code, 2) << option;
+      EXPECT_TRUE(one_line(r.err)) << r.err;
+      EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+      EXPECT_FALSE(std::filesystem::exists(out)) << option;
+    }
+}
+
 // 3D (#8): a surface that is not closed is bad input naming the open edge, a spacing that asks
 // for too many tetrahedra is refused before any work, and nothing is written either way.
 TEST(Cli, MeshOfASurfaceChecksItFirst) {
