@@ -26,6 +26,10 @@
 //    points). Faces that still fail wait until the front has no other face; then the
 //    tetrahedra around them are removed, their faces re-enter the front, and the front
 //    advances again from there ("re-fronting"), over a ball that grows with each round.
+//  - Searches (17.4.4 keeps one tree for the faces and one for the sides): one index of front
+//    faces serves steps 2 and 5 and near_front(), gathered once per step (twice when the first
+//    candidate fails); a retried face is skipped while the front near it has not changed
+//    (the same step would fail again). Both for speed; the decisions are the same.
 #include <aftmesh/core/adt.hpp>
 #include <aftmesh/core/bucket_grid.hpp>
 #include <aftmesh/core/error.hpp>
