@@ -226,6 +226,30 @@ TEST(ClosedSurface, EachDefectIsNamed) {
     append(m, other);
     EXPECT_NE(error_of(m).find("self-intersection: they cross"), std::string::npos) << error_of(m);
   }
+  {  // a vertex of a second shell on a face of the first, no vertex shared: they touch there
+    Mesh3 m = box_surface(0, 1, 1);
+    const Id base = m.num_verts();
+    // An octahedron, its vertex at (1, 0.25, 0.625) (exact in binary: 1.4 - 0.4 is not 1).
+    const double c[3] = {1.5, 0.25, 0.625}, r = 0.5;
+    for (int k = 0; k < 3; ++k)
+      for (double s : {-r, r}) {
+        Mesh3::Point p(c[0], c[1], c[2]);
+        p[k] += s;
+        m.add_vertex(p);
+      }
+    // Vertices base + 2k (-) and base + 2k + 1 (+) along axis k; faces outward.
+    for (int sx : {0, 1})
+      for (int sy : {0, 1})
+        for (int sz : {0, 1}) {
+          const Id x = base + Id(sx), y = base + 2 + Id(sy), z = base + 4 + Id(sz);
+          if ((sx + sy + sz) % 2 == 1)
+            m.add_facet({x, y, z}, 7);
+          else
+            m.add_facet({x, z, y}, 7);
+        }
+    EXPECT_NE(error_of(m).find("self-intersection: they touch near"), std::string::npos)
+        << error_of(m);
+  }
   {  // [0,1]^3 and [1,2]x[1,2]x[0,1] share the edge x = y = 1: four faces on it
     Mesh3 m = box_surface(0, 1, 1);
     const Id base = m.num_verts();
