@@ -62,6 +62,10 @@ ClosedSurface check_closed_surface(const SimplexMesh<3>& s, const std::string& f
   rep = {};
   const Id nf = s.num_facets(), nv = s.num_verts();
   if (nf == 0) throw InputError(file, "", "no boundary triangles: a closed surface is needed");
+  if (!s.facet_marker.empty() && s.facet_marker.size() != nf)
+    throw InputError(file, "",
+                     std::to_string(s.facet_marker.size()) + " face markers for " +
+                         std::to_string(nf) + " faces: one per face, or none");
   ClosedSurface out;
   out.coords = s.coords;
   out.faces.resize(nf);
@@ -73,7 +77,7 @@ ClosedSurface check_closed_surface(const SimplexMesh<3>& s, const std::string& f
   for (Id f = 0; f < nf; ++f) {
     const auto v = s.facet(f);
     out.faces[f] = {v[0], v[1], v[2]};
-    if (f < s.facet_marker.size()) out.markers[f] = s.facet_marker[f];
+    if (!s.facet_marker.empty()) out.markers[f] = s.facet_marker[f];
     for (Id x : v)
       if (x >= nv)
         throw InputError(file, face_name(f),

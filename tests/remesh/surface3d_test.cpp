@@ -276,6 +276,16 @@ TEST(ClosedSurface, EachDefectIsNamed) {
     EXPECT_NE(error_of(m).find("a cavity inside the cavity of face 12"), std::string::npos)
         << error_of(m);
   }
+  {  // markers for some faces only (an API caller's slip; the readers give one per face)
+    Mesh3 m = cube;
+    m.facet_marker.pop_back();
+    const std::string want = std::to_string(m.num_facets() - 1) + " face markers for " +
+                             std::to_string(m.num_facets()) + " faces";
+    EXPECT_NE(error_of(m).find(want), std::string::npos) << error_of(m);
+    m.facet_marker.clear();  // none at all: every face gets marker 0
+    const ClosedSurface s = check_closed_surface(m, "surface.msh");
+    EXPECT_EQ(s.markers, std::vector<int>(m.num_facets(), 0));
+  }
   {  // no faces
     Mesh3 m;
     m.coords = {0, 0, 0};
