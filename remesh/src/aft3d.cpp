@@ -13,6 +13,9 @@
 //  - Step 4(a): front nodes within 0.7 delta1 of P1 (as the 2D generator, aft2d.cpp, for the
 //    same reason: nodes of the neighbouring layer lie about delta1 from P1), and no sliver
 //    (mean ratio below 0.15 in normalized space) unless the recovery search has nothing else.
+//    When every candidate fails, the nodes of the front faces gathered for step 5 are tried
+//    too, in the same order, before the face is delayed: most failures are beside a front face
+//    that meets the face at a concave side, whose far vertex lies 0.7-1.2 delta1 from P1.
 //  - Step 4(b): P1 .. P3 at heights 1, 0.8 and 0.6 of P1's; P4 and P5 lower are left out, as in
 //    2D: they make flat tetrahedra that feed cascades of ever smaller ones.
 //  - Step 5: besides the chapter's two tests (no new side crosses a front face, no front side
@@ -677,6 +680,47 @@ class Generator {
         ++stats_.new_node_chosen;
         accept(f, d);
         return true;
+      }
+    }
+    // Step 4(a) once more, when every candidate above failed: the nodes of the front faces
+    // gathered for step 5 (on the positive side, beyond the nodes tried, no sliver), in the
+    // same order. Most steps fail beside a front face that meets the face at a concave
+    // side: the new points lie too close to it and its far vertex, which closes the side,
+    // lies 0.7 to 1.2 delta1 from P1 (beyond the node radius, which must stay small: larger,
+    // it coarsens the mesh). Waiting does not help: the face next to it fails the same way.
+    if (!wide) {
+      const auto more = candidates_.end() - candidates_.begin();
+      for (const Near& g : near_)
+        for (int k = 0; k < 3; ++k) {
+          const Id v = g.v[k];
+          if (v == ia || v == ib || v == ic) continue;
+          const Vec q = t * (g.p[k] - m);
+          const double along = q.dot(n);
+          if (along <= 0 || (q - p1).norm() < node_radius * delta1) continue;
+          if (tetrahedron_mean_ratio({a.data(), b.data(), c.data(), q.data()}) < sliver) continue;
+          const double order = (q.squaredNorm() - far_vertex * far_vertex) / (2 * along);
+          candidates_.push_back({order, v, q, g.p[k]});
+        }
+      // By order, then id (near_'s order is the index's; a node comes once per face).
+      std::sort(candidates_.begin() + more, candidates_.end(),
+                [](const Candidate& x, const Candidate& y) {
+                  return x.order < y.order || (x.order == y.order && x.node < y.node);
+                });
+      candidates_.erase(
+          std::unique(candidates_.begin() + more, candidates_.end(),
+                      [](const Candidate& x, const Candidate& y) { return x.node == y.node; }),
+          candidates_.end());
+      if (candidates_.begin() + more != candidates_.end()) {
+        Box lo = face_lo, hi = face_hi;
+        for (auto it = candidates_.begin() + more; it != candidates_.end(); ++it)
+          widen_by(lo, hi, *it);
+        gather(lo, hi);
+        for (auto it = candidates_.begin() + more; it != candidates_.end(); ++it)
+          if (consistent(f, it->physical, it->node)) {
+            ++stats_.existing_node_chosen;
+            accept(f, it->node);
+            return true;
+          }
       }
     }
     // What this failure depended on, for the retries (run()).
