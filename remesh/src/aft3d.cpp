@@ -375,10 +375,10 @@ class Generator {
       near_.push_back(n);
     });
   }
-  static bool meets(const Near& n, const Box& lo, const Box& hi) {
-    for (int i = 0; i < 3; ++i)
-      if (n.lo[i] > hi[i] || n.hi[i] < lo[i]) return false;
-    return true;
+  // Do the boxes [lo1, hi1] and [lo2, hi2] have no point in common?
+  static bool disjoint(const Box& lo1, const Box& hi1, const Box& lo2, const Box& hi2) {
+    return lo1[0] > hi2[0] || lo2[0] > hi1[0] || lo1[1] > hi2[1] || lo2[1] > hi1[1] ||
+           lo1[2] > hi2[2] || lo2[2] > hi1[2];
   }
 
   // Step 7: store the tetrahedron (a, b, c, d) on face f and update the front (Figure 17.4 in
@@ -492,12 +492,8 @@ class Generator {
     const Id dd = d == no_id ? probe_id : d;
     const Box lo = box(pa.cwiseMin(pb).cwiseMin(pc).cwiseMin(pd));
     const Box hi = box(pa.cwiseMax(pb).cwiseMax(pc).cwiseMax(pd));
-    auto disjoint = [](const Box& lo1, const Box& hi1, const Box& lo2, const Box& hi2) {
-      return lo1[0] > hi2[0] || lo2[0] > hi1[0] || lo1[1] > hi2[1] || lo2[1] > hi1[1] ||
-             lo1[2] > hi2[2] || lo2[2] > hi1[2];
-    };
     for (const Near& g : near_) {
-      if (!meets(g, lo, hi)) continue;
+      if (disjoint(g.lo, g.hi, lo, hi)) continue;
       const auto& w = g.v;
       // No new side crosses a front face (the face itself aside).
       if (g.face != f)
@@ -553,7 +549,7 @@ class Generator {
     const Vec reach = ball_box(t_inv, spacing);
     const Box lo = box(pc - reach), hi = box(pc + reach);
     for (const Near& g : near_) {
-      if (g.face == f || !meets(g, lo, hi)) continue;
+      if (g.face == f || disjoint(g.lo, g.hi, lo, hi)) continue;
       const Vec x = t * (g.p[0] - m), y = t * (g.p[1] - m), z = t * (g.p[2] - m);
       const std::array<double, 3> w3 = closest_on_triangle<3>(c, x, y, z);  // sources.hpp
       if ((w3[0] * x + w3[1] * y + w3[2] * z - c).norm() < spacing) return true;
