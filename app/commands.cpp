@@ -4,6 +4,7 @@
 #include <aftmesh/core/validation.hpp>
 #include <aftmesh/metric/mesh_control.hpp>
 #include <aftmesh/remesh/domain2d.hpp>
+#include <aftmesh/remesh/geometry3d.hpp>
 #include <aftmesh/remesh/improve2d.hpp>
 #include <aftmesh/remesh/quality.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
@@ -104,14 +105,17 @@ void add_mesh_command(CLI::App& app, Run& run) {
     std::string domain, output, control;
     double size = 0;
     double max_elements = MeshLimits{}.max_triangles;
-    bool timings = false;
+    bool timings = false, surface_only = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
-      "mesh", "Mesh a 2D domain (17.3.11) or the inside of a closed surface (17.3.14)");
+      "mesh",
+      "Mesh a 2D domain (17.3.11), a 3D geometry (17.3.13, then 17.3.14) or the inside of a "
+      "closed surface (17.3.14)");
   cmd->add_option("DOMAIN", o->domain,
-                  "2D domain file (.json, docs/domain.md), or a closed surface triangulation "
-                  "(.stl, .msh, .mesh) to fill with tetrahedra")
+                  "2D domain file (.json, docs/domain.md), 3D geometry file (.json, "
+                  "docs/geometry.md), or a closed surface triangulation (.stl, .msh, .mesh) to "
+                  "fill with tetrahedra")
       ->required();
   cmd->add_option("-o,--output", o->output, "Mesh to write (.mesh, .msh, .vtu, .h5, .xdmf, .cgns)")
       ->required();
@@ -129,19 +133,33 @@ void add_mesh_command(CLI::App& app, Run& run) {
       ->check(positive_number);
   cmd->add_flag("--timings", o->timings,
                 "Print the time of each stage and the generator's counts on stdout");
+  cmd->add_flag("--surface-only", o->surface_only,
+                "3D geometry: write the surface triangulation (a marker per patch) and stop");
   cmd->callback([o, &run] {
     run = [o] {
       std::string extension = std::filesystem::path(o->domain).extension().string();
       std::transform(extension.begin(), extension.end(), extension.begin(),
                      [](unsigned char c) { return char(std::tolower(c)); });
-      if (extension != ".json")
-        return mesh_surface(
-            {o->domain, o->output, o->control, o->size, o->max_elements, o->timings});
+      const MeshSurfaceOptions options{o->domain,       o->output,  o->control,     o->size,
+                                       o->max_elements, o->timings, o->surface_only};
+      if (extension != ".json") {
+        if (o->surface_only)
+          throw InputError("--surface-only", "",
+                           "is for 3D geometry files (docs/geometry.md); " + o->domain +
+                               " is already a surface");
+        return mesh_surface(options);
+      }
+      const nlohmann::json spec = read_json_file(o->domain);
+      if (is_geometry_3d(spec)) return mesh_geometry(options);
+      if (o->surface_only)
+        throw InputError(
+            "--surface-only", "",
+            "is for 3D geometry files (docs/geometry.md); " + o->domain + " is a 2D domain");
       StageTimes times;
       Domain2 domain;
       {
         Progress progress("reading " + o->domain);
-        domain = read_domain_2d(o->domain);
+        domain = domain_from_json(spec, o->domain);
       }
       std::shared_ptr<const SizeField<2>> field = domain.spacing;
       if (o->size > 0)
@@ -315,9 +333,33 @@ void add_plot_command(CLI::App& app, Run& run) {
         throw InputError("--window", "", "XMIN must be below XMAX and YMIN below YMAX");
       o->plot.edges = !o->no_edges;
       o->plot.fill = !o->no_fill;
-      const AnyMesh mesh = read_input(o->mesh);
+      // A surface triangulation (.stl, or a .mesh or .msh of triangles in 3D: what
+      // `aftmesh mesh GEOMETRY --surface-only` writes) is drawn as the boundary of a 3D mesh.
+      std::string extension = std::filesystem::path(o->mesh).extension().string();
+      std::transform(extension.begin(), extension.end(), extension.begin(),
+                     [](unsigned char c) { return char(std::tolower(c)); });
+      std::optional<AnyMesh> mesh;
+      if (extension == ".stl") {
+        Progress progress("reading " + o->mesh);
+        mesh = read_surface_mesh(o->mesh);
+      } else {
+        try {
+          mesh = read_input(o->mesh);
+        } catch (const InputError&) {
+          if (extension != ".mesh" && extension != ".msh") throw;
+          const std::exception_ptr first = std::current_exception();
+          Mesh3 surface;
+          try {
+            surface = read_surface_mesh(o->mesh);
+          } catch (const InputError&) {
+            std::rethrow_exception(first);  // not a surface either: the first complaint
+          }
+          if (surface.num_facets() == 0) std::rethrow_exception(first);
+          mesh = std::move(surface);
+        }
+      }
       Progress progress("drawing " + o->output);
-      std::visit([&](const auto& m) { plot_mesh(m, o->output, o->plot); }, mesh);
+      std::visit([&](const auto& m) { plot_mesh(m, o->output, o->plot); }, *mesh);
       return 0;
     };
   });

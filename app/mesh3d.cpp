@@ -1,4 +1,5 @@
-// aftmesh mesh SURFACE.stl|.msh|.mesh: tetrahedra from a closed boundary triangulation (#8).
+// aftmesh mesh SURFACE.stl|.msh|.mesh: tetrahedra from a closed boundary triangulation (#8);
+// aftmesh mesh GEOMETRY.json: the surface first (17.3.13, #9), then the tetrahedra.
 #include "mesh3d.hpp"
 
 #include <aftmesh/core/error.hpp>
@@ -6,6 +7,7 @@
 #include <aftmesh/metric/mesh_control.hpp>
 #include <aftmesh/remesh/aft3d.hpp>
 #include <aftmesh/remesh/curve.hpp>
+#include <aftmesh/remesh/geometry3d.hpp>
 #include <aftmesh/remesh/improve3d.hpp>
 #include <aftmesh/remesh/surface3d.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
@@ -21,6 +23,61 @@
 #include "stage_times.hpp"
 
 namespace aftmesh::cli {
+
+namespace {
+
+// The tetrahedra inside a checked surface (17.3.14), improved, checked and written.
+int fill_volume(const ClosedSurface& surface, const SizeField<3>& field,
+                const MeshSurfaceOptions& o, StageTimes& times) {
+  Aft3Result result;
+  {
+    Progress progress("generating tetrahedra");
+    Aft3Options aft;
+    aft.max_tetrahedra = std::size_t(std::min(4 * o.max_elements, 4e18));
+    result = advance_front_3d(Front3::from(surface), field, aft);
+  }
+  times.lap("advancing front (17.3.14)");
+  if (result.status != Aft3Result::Status::done) throw WorkError(o.surface + ": " + result.message);
+  Improve3Stats improve;
+  {
+    Progress progress("improving");
+    improve = improve_mesh_3d(result.mesh, field);
+  }
+  times.lap("swaps and smoothing (#8 point 4)");
+  CheckOptions check_options;
+  check_options.expected_measure = surface.volume;
+  check_options.measure_tolerance = 1e-12;
+  const MeshCheck check = check_mesh(result.mesh, check_options);
+  if (!check.ok())
+    throw WorkError(o.surface + ": the generated mesh is invalid: " + check.problems.front());
+  times.lap("validity check");
+  {
+    Progress progress("writing " + o.output);
+    write_mesh(o.output, result.mesh);
+  }
+  times.lap("writing");
+  std::printf("%s: %u vertices, %u tetrahedra, %u boundary faces -> %s\n", o.surface.c_str(),
+              result.mesh.num_verts(), result.mesh.num_cells(), result.mesh.num_facets(),
+              o.output.c_str());
+  if (o.timings) {
+    times.print(result.mesh.num_cells(), "tetrahedron");
+    const Aft3Stats& st = result.stats;
+    std::printf(
+        "  front steps %zu, retries %zu, recoveries %zu, cavities closed from a point %zu, "
+        "re-frontings %zu (%zu tetrahedra removed); existing nodes chosen %zu, new points %zu\n",
+        st.steps, st.retries, st.recoveries, st.cavities, st.refronts, st.removed,
+        st.existing_node_chosen, st.new_node_chosen);
+    std::printf(
+        "  2-3 swaps %zu, 3-2 swaps %zu, edge removals %zu, smoothing moves %zu; mean ratio: "
+        "minimum %.3f -> %.3f, mean %.3f -> %.3f\n",
+        improve.swaps23, improve.swaps32, improve.edge_removals, improve.moves,
+        improve.min_quality_before, improve.min_quality_after, improve.mean_quality_before,
+        improve.mean_quality_after);
+  }
+  return 0;
+}
+
+}  // namespace
 
 int mesh_surface(const MeshSurfaceOptions& o) {
   StageTimes times;
@@ -100,52 +157,47 @@ int mesh_surface(const MeshSurfaceOptions& o) {
                    "(docs/mesh3d.md)\n",
                    o.surface.c_str(), format_count(bounded).c_str(), format_count(asked).c_str());
   }
-  Aft3Result result;
+  return fill_volume(surface, *field, o, times);
+}
+
+int mesh_geometry(const MeshSurfaceOptions& o) {
+  StageTimes times;
+  Geometry3 geometry;
   {
-    Progress progress("generating tetrahedra");
-    Aft3Options aft;
-    aft.max_tetrahedra = std::size_t(std::min(4 * o.max_elements, 4e18));
-    result = advance_front_3d(Front3::from(surface), *field, aft);
+    Progress progress("reading " + o.surface);
+    geometry = read_geometry_3d(o.surface);
   }
-  times.lap("advancing front (17.3.14)");
-  if (result.status != Aft3Result::Status::done) throw WorkError(o.surface + ": " + result.message);
-  Improve3Stats improve;
+  std::shared_ptr<const SizeField<3>> field = geometry.spacing;
+  if (o.size > 0)
+    field = std::make_shared<ConstantSizeField<3>>(MeshParameters<3>::isotropic(o.size));
+  if (!o.control.empty()) field = size_field_from_json<3>(read_json_file(o.control), o.control);
+  times.lap("reading and checking the geometry");
+  Mesh3 triangles;
+  ClosedSurface surface;
   {
-    Progress progress("improving");
-    improve = improve_mesh_3d(result.mesh, *field);
+    Progress progress("meshing the surfaces");
+    MeshLimits limits;
+    limits.max_triangles = o.max_elements;
+    triangles = mesh_surfaces(geometry, *field, limits, nullptr, &surface);
   }
-  times.lap("swaps and smoothing (#8 point 4)");
-  CheckOptions check_options;
-  check_options.expected_measure = surface.volume;
-  check_options.measure_tolerance = 1e-12;
-  const MeshCheck check = check_mesh(result.mesh, check_options);
-  if (!check.ok())
-    throw WorkError(o.surface + ": the generated mesh is invalid: " + check.problems.front());
-  times.lap("validity check");
-  {
-    Progress progress("writing " + o.output);
-    write_mesh(o.output, result.mesh);
+  times.lap("surfaces (17.3.13), checked");
+  const SurfaceQuality quality = surface_quality(triangles, *field);
+  std::printf(
+      "%s: %zu patches, %u surface vertices, %u triangles; %.1f%% of the %zu edges of "
+      "metric length in [1/sqrt2, sqrt2], smallest angle %.1f degrees\n",
+      o.surface.c_str(), geometry.patches.size(), triangles.num_verts(), triangles.num_facets(),
+      100 * quality.in_band, quality.edges, quality.min_angle);
+  if (o.surface_only) {
+    {
+      Progress progress("writing " + o.output);
+      write_mesh(o.output, triangles);
+    }
+    times.lap("writing");
+    std::printf("%s: the surface -> %s\n", o.surface.c_str(), o.output.c_str());
+    if (o.timings) times.print(triangles.num_facets(), "triangle");
+    return 0;
   }
-  times.lap("writing");
-  std::printf("%s: %u vertices, %u tetrahedra, %u boundary faces -> %s\n", o.surface.c_str(),
-              result.mesh.num_verts(), result.mesh.num_cells(), result.mesh.num_facets(),
-              o.output.c_str());
-  if (o.timings) {
-    times.print(result.mesh.num_cells(), "tetrahedron");
-    const Aft3Stats& st = result.stats;
-    std::printf(
-        "  front steps %zu, retries %zu, recoveries %zu, cavities closed from a point %zu, "
-        "re-frontings %zu (%zu tetrahedra removed); existing nodes chosen %zu, new points %zu\n",
-        st.steps, st.retries, st.recoveries, st.cavities, st.refronts, st.removed,
-        st.existing_node_chosen, st.new_node_chosen);
-    std::printf(
-        "  2-3 swaps %zu, 3-2 swaps %zu, edge removals %zu, smoothing moves %zu; mean ratio: "
-        "minimum %.3f -> %.3f, mean %.3f -> %.3f\n",
-        improve.swaps23, improve.swaps32, improve.edge_removals, improve.moves,
-        improve.min_quality_before, improve.min_quality_after, improve.mean_quality_before,
-        improve.mean_quality_after);
-  }
-  return 0;
+  return fill_volume(surface, *field, o, times);
 }
 
 }  // namespace aftmesh::cli

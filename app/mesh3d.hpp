@@ -11,8 +11,12 @@ struct MeshSurfaceOptions {
   double size = 0;      // 0: sizes grow inward from the boundary triangles' (boundary_size_field)
   double max_elements = 5e7;
   bool timings = false;
+  bool surface_only = false;  // geometry: write the surface triangulation, no tetrahedra
 };
 
 int mesh_surface(const MeshSurfaceOptions& options);
+// aftmesh mesh on a 3D geometry file (docs/geometry.md): the surfaces (17.3.13), checked as a
+// closed surface, then the tetrahedra as mesh_surface makes them (or the surface alone).
+int mesh_geometry(const MeshSurfaceOptions& options);
 
 }  // namespace aftmesh::cli

@@ -33,6 +33,8 @@ constexpr double kMinAngleFloor = 20;
 const std::set<std::string> kStretched = {"fig17-9-background"};
 
 const std::vector<std::string> kExpected3d = {"ball", "cube", "cube-cavity", "wing-box"};
+const std::vector<std::string> kExpectedGeometry = {"geo-cube", "geo-cube-cylinder-hole",
+                                                    "geo-cylinder", "geo-sphere", "geo-wing"};
 
 // The folders of cases/ that hold `file`.
 std::vector<std::string> case_names(const char* file = "domain.json") {
@@ -144,6 +146,10 @@ TEST(Cases, TheDocumentedCasesArePresent) {
   for (const std::string& expected : kExpected3d)
     EXPECT_TRUE(std::binary_search(names3d.begin(), names3d.end(), expected))
         << "cases/" << expected << "/surface.mesh is missing";
+  const std::vector<std::string> geometries = case_names("geometry.json");
+  for (const std::string& expected : kExpectedGeometry)
+    EXPECT_TRUE(std::binary_search(geometries.begin(), geometries.end(), expected))
+        << "cases/" << expected << "/geometry.json is missing";
 }
 
 // The 3D cases, at the sizes that grow inward from their surfaces (the default).
@@ -186,6 +192,46 @@ TEST_P(SurfaceCase, SameInputSameBytes) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases3d, SurfaceCase, ::testing::ValuesIn(case_names("surface.mesh")),
+                         test_name);
+
+// The 3D geometry cases (#9, each folder with a geometry.json): the surface alone, with at
+// least 95% of its edges of metric length in [1/sqrt2, sqrt2] (the tool's own report), drawn;
+// then the volume mesh, valid, on that same surface.
+using GeometryCase = Case;
+
+TEST_P(GeometryCase, SurfaceInBandAndAValidVolume) {
+  const std::string geometry = std::string(AFTMESH_CASES) + "/" + GetParam() + "/geometry.json";
+  const std::string surface = (dir_ / "surface.mesh").string(),
+                    mesh = (dir_ / "mesh.mesh").string();
+  Result r = run("mesh " + geometry + " --surface-only -o " + surface);
+  ASSERT_EQ(r.code, 0) << r.err;
+  // "<file>: N patches, N surface vertices, N triangles; P% of the N edges of metric length..."
+  unsigned long patches = 0, vertices = 0, triangles = 0, edges = 0;
+  double percent = 0;
+  const std::size_t at = r.out.rfind(": ", r.out.find(" patches, "));
+  ASSERT_NE(at, std::string::npos) << r.out;
+  ASSERT_EQ(std::sscanf(r.out.c_str() + at + 2,
+                        "%lu patches, %lu surface vertices, %lu triangles; %lf%% of the %lu edges",
+                        &patches, &vertices, &triangles, &percent, &edges),
+            5)
+      << r.out;
+  EXPECT_GE(percent, 95.0) << r.out;
+  EXPECT_EQ(2 * edges, 3 * triangles);  // closed: every edge of two triangles
+  r = run("plot " + surface + " -o " + (dir_ / "surface.png").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(fs::file_size(dir_ / "surface.png"), 1000u);
+
+  r = run("mesh " + geometry + " -o " + mesh);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("quality --json - " + mesh);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const nlohmann::json report = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(report.at("valid").get<bool>()) << r.out;
+  EXPECT_EQ(report.at("boundary_facets").get<unsigned long>(), triangles);
+  EXPECT_GT(report.at("dihedral_angles").at("min").get<double>(), 10);
+}
+
+INSTANTIATE_TEST_SUITE_P(Geometry3d, GeometryCase, ::testing::ValuesIn(case_names("geometry.json")),
                          test_name);
 
 }  // namespace
