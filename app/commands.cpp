@@ -105,7 +105,8 @@ void add_mesh_command(CLI::App& app, Run& run) {
     std::string domain, output, control;
     double size = 0;
     double max_elements = MeshLimits{}.max_triangles;
-    bool timings = false, surface_only = false;
+    bool timings = false, surface_only = false, remesh_surface = false;
+    double feature_angle = 30;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -134,22 +135,37 @@ void add_mesh_command(CLI::App& app, Run& run) {
   cmd->add_flag("--timings", o->timings,
                 "Print the time of each stage and the generator's counts on stdout");
   cmd->add_flag("--surface-only", o->surface_only,
-                "3D geometry: write the surface triangulation (a marker per patch) and stop");
+                "3D geometry or --remesh-surface: write the surface triangulation (a marker per "
+                "patch) and stop");
+  cmd->add_flag("--remesh-surface", o->remesh_surface,
+                "Surface: remesh it to --size or --control first, keeping its patches (markers "
+                "and feature edges) and its curved shape (docs/geometry.md)");
+  cmd->add_option("--feature-angle", o->feature_angle,
+                  "--remesh-surface: edges whose faces' normals differ by more than this "
+                  "(degrees) are kept as feature curves")
+      ->default_val(30)
+      ->check(finite_number)
+      ->check(CLI::Range(0.0, 180.0));
   cmd->callback([o, &run] {
     run = [o] {
       std::string extension = std::filesystem::path(o->domain).extension().string();
       std::transform(extension.begin(), extension.end(), extension.begin(),
                      [](unsigned char c) { return char(std::tolower(c)); });
-      const MeshSurfaceOptions options{o->domain,       o->output,  o->control,     o->size,
-                                       o->max_elements, o->timings, o->surface_only};
+      const MeshSurfaceOptions options{o->domain,       o->output,         o->control,
+                                       o->size,         o->max_elements,   o->timings,
+                                       o->surface_only, o->remesh_surface, o->feature_angle};
       if (extension != ".json") {
-        if (o->surface_only)
+        if (o->surface_only && !o->remesh_surface)
           throw InputError("--surface-only", "",
-                           "is for 3D geometry files (docs/geometry.md); " + o->domain +
-                               " is already a surface");
+                           "is for 3D geometry files (docs/geometry.md) and --remesh-surface; " +
+                               o->domain + " is already a surface");
         return mesh_surface(options);
       }
       const nlohmann::json spec = read_json_file(o->domain);
+      if (o->remesh_surface)
+        throw InputError(
+            "--remesh-surface", "",
+            "is for surface triangulations (.stl, .msh, .mesh); " + o->domain + " is a JSON file");
       if (is_geometry_3d(spec)) return mesh_geometry(options);
       if (o->surface_only)
         throw InputError(

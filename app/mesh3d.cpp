@@ -7,6 +7,7 @@
 #include <aftmesh/metric/mesh_control.hpp>
 #include <aftmesh/remesh/aft3d.hpp>
 #include <aftmesh/remesh/curve.hpp>
+#include <aftmesh/remesh/discrete_surface.hpp>
 #include <aftmesh/remesh/geometry3d.hpp>
 #include <aftmesh/remesh/improve3d.hpp>
 #include <aftmesh/remesh/surface3d.hpp>
@@ -79,7 +80,61 @@ int fill_volume(const ClosedSurface& surface, const SizeField<3>& field,
 
 }  // namespace
 
+namespace {
+
+// `aftmesh mesh SURFACE --remesh-surface`: the surface remeshed to the size asked for (#9
+// point 3), written alone with --surface-only or filled with tetrahedra.
+int remesh_and_fill(const MeshSurfaceOptions& o) {
+  if (!(o.size > 0) && o.control.empty())
+    throw InputError("--remesh-surface", "",
+                     "needs --size H or --control FILE: the spacing to remesh the surface to");
+  StageTimes times;
+  Mesh3 input;
+  {
+    Progress progress("reading " + o.surface);
+    input = read_surface_mesh(o.surface);
+  }
+  std::shared_ptr<const SizeField<3>> field =
+      o.size > 0 ? std::make_shared<ConstantSizeField<3>>(MeshParameters<3>::isotropic(o.size))
+                 : size_field_from_json<3>(read_json_file(o.control), o.control);
+  times.lap("reading");
+  Mesh3 triangles;
+  DiscreteSurfaceStats stats;
+  {
+    Progress progress("remeshing the surface");
+    DiscreteSurfaceOptions options;
+    options.feature_angle = o.feature_angle;
+    options.limits.max_triangles = o.max_elements;
+    triangles = remesh_surface(input, *field, o.surface, options, &stats);
+  }
+  times.lap("surface remeshed in its charts (17.3.13)");
+  SurfaceCheckReport report;
+  const ClosedSurface surface = check_closed_surface(triangles, o.surface, &report);
+  const SurfaceQuality quality = surface_quality(triangles, *field);
+  std::printf(
+      "%s: %zu patches (%zu feature edges at %g degrees), %zu charts; %u surface "
+      "vertices, %u triangles; %.1f%% of the %zu edges of metric length in [1/sqrt2, "
+      "sqrt2], smallest angle %.1f degrees\n",
+      o.surface.c_str(), stats.patches, stats.feature_edges, o.feature_angle, stats.charts,
+      triangles.num_verts(), triangles.num_facets(), 100 * quality.in_band, quality.edges,
+      quality.min_angle);
+  if (o.surface_only) {
+    {
+      Progress progress("writing " + o.output);
+      write_mesh(o.output, triangles);
+    }
+    times.lap("writing");
+    std::printf("%s: the surface -> %s\n", o.surface.c_str(), o.output.c_str());
+    if (o.timings) times.print(triangles.num_facets(), "triangle");
+    return 0;
+  }
+  return fill_volume(surface, *field, o, times);
+}
+
+}  // namespace
+
 int mesh_surface(const MeshSurfaceOptions& o) {
+  if (o.remesh_surface) return remesh_and_fill(o);
   StageTimes times;
   ClosedSurface surface;
   {

@@ -12,6 +12,10 @@ struct MeshSurfaceOptions {
   double max_elements = 5e7;
   bool timings = false;
   bool surface_only = false;  // geometry: write the surface triangulation, no tetrahedra
+  // A surface: remesh it to the size field first (remesh_surface, #9 point 3), with this
+  // feature angle (degrees).
+  bool remesh_surface = false;
+  double feature_angle = 30;
 };
 
 int mesh_surface(const MeshSurfaceOptions& options);

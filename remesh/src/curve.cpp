@@ -102,6 +102,18 @@ Curve<Dim> Curve<Dim>::bspline(std::vector<Point> control, std::vector<double> k
   return c;
 }
 
+template <int Dim>
+Curve<Dim> Curve<Dim>::hermite(std::vector<Point> points, std::vector<Point> tangents, int marker) {
+  assert(points.size() >= 2 && tangents.size() == 2 * (points.size() - 1));
+  Curve c;
+  c.kind_ = Kind::spline;
+  c.marker_ = marker;
+  c.spans_ = int(points.size()) - 1;
+  c.points_ = std::move(points);
+  c.tangents_ = std::move(tangents);
+  return c;
+}
+
 void cubic_bspline_basis(const std::vector<double>& u, int i, double x, double n[4], double d[4]) {
   // Cox-de Boor for degree 3 (The NURBS Book, A2.3 with one derivative).
   double left[4], right[4], ndu[4][4];

@@ -4,10 +4,13 @@
 #include <aftmesh/metric/mesh_parameters.hpp>
 #include <aftmesh/remesh/geometry3d.hpp>
 
+#include "patch_mesher.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -29,7 +32,7 @@ std::string where(const Vector<3>& p) {
 // loops turn the way the 2D generator expects.
 class PulledBackField final : public SizeField<2> {
  public:
-  PulledBackField(const Surface3& surface, const SizeField<3>& field, bool swapped)
+  PulledBackField(const detail::PatchMap& surface, const SizeField<3>& field, bool swapped)
       : surface_(surface), field_(field), swapped_(swapped) {}
   Matrix<2> transformation(const Vector<2>& w, Id* = nullptr) const override {
     const Vector<2> u = swapped_ ? Vector<2>(w[1], w[0]) : w;
@@ -44,7 +47,7 @@ class PulledBackField final : public SizeField<2> {
   }
 
  private:
-  const Surface3& surface_;
+  const detail::PatchMap& surface_;
   const SizeField<3>& field_;
   bool swapped_;
   mutable Id hint_ = no_id;  // one field per patch and thread
@@ -62,11 +65,186 @@ double signed_area(const std::vector<Vector<2>>& ring) {
 
 }  // namespace
 
+namespace detail {
+
+std::vector<std::vector<Id>> discretize_curves(const std::vector<Curve3>& curves,
+                                               const std::vector<std::array<Id, 2>>& ends,
+                                               const std::vector<int>& least,
+                                               const SizeField<3>& field, const MeshLimits& limits,
+                                               const std::string& file,
+                                               const std::vector<std::string>& names, Mesh3& out) {
+  std::vector<std::vector<Id>> curve_nodes(curves.size());
+  double sides = 0;
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    std::vector<Vector<3>> nodes;
+    try {
+      nodes = discretize(curves[c], field, limits.max_boundary_sides - sides, least[c]);
+    } catch (const InputError& e) {
+      throw InputError(file,
+                       names.empty() ? "curve " + std::to_string(c) : "curve '" + names[c] + "'",
+                       e.what());
+    }
+    sides += double(nodes.size() - 1);
+    std::vector<Id>& ids = curve_nodes[c];
+    ids.push_back(ends[c][0]);
+    for (std::size_t k = 1; k + 1 < nodes.size(); ++k) ids.push_back(out.add_vertex(nodes[k]));
+    ids.push_back(ends[c][1]);
+  }
+  return curve_nodes;
+}
+
+std::vector<std::vector<Id>> loop_nodes(const std::vector<std::vector<GeometryPatch::Use>>& loops,
+                                        const std::vector<std::vector<Id>>& curve_nodes) {
+  std::vector<std::vector<Id>> out;
+  for (const auto& loop : loops) {
+    std::vector<Id> ids;
+    for (const GeometryPatch::Use& u : loop) {
+      const std::vector<Id>& n = curve_nodes[u.curve];
+      if (u.reversed)
+        ids.insert(ids.end(), n.rbegin(), n.rend() - 1);
+      else
+        ids.insert(ids.end(), n.begin(), n.end() - 1);
+    }
+    out.push_back(std::move(ids));
+  }
+  return out;
+}
+
+std::size_t mesh_patch(const PatchMap& surface, const std::vector<std::vector<Id>>& loops,
+                       int marker, const std::string& surface_name, const SizeField<3>& field,
+                       const MeshLimits& limits, const std::string& file, const std::string& place,
+                       Mesh3& out, ImproveStats* improved) {
+  auto fail = [&](const std::string& what) -> void { throw InputError(file, place, what); };
+  // The nodes in the parameter plane: each periodic parameter unwrapped along the loop, each
+  // loop started near the first loop's start. A loop that comes back a period away from its
+  // start goes round the surface: the patch is no region of the parameter plane.
+  const Vector<2> period = surface.period();
+  std::vector<std::vector<Vector<2>>> rings;
+  Vector<2> reference = Vector<2>::Zero();
+  for (std::size_t l = 0; l < loops.size(); ++l) {
+    std::vector<Vector<2>> ring;
+    for (Id v : loops[l]) {
+      const Vector<2>* near = ring.empty() ? (l == 0 ? nullptr : &reference) : &ring.back();
+      ring.push_back(surface.parameters(out.point(v), near));
+    }
+    if (l == 0) reference = ring.front();
+    const Vector<2> back = surface.parameters(out.point(loops[l].front()), &ring.back());
+    if ((back - ring.front()).norm() > 1e-9 * (1 + period.norm()))
+      fail("loop " + std::to_string(l) + " goes around surface '" + surface_name +
+           "' (it returns to its start a period away in the parameter plane): a patch must be "
+           "a region of the parameter plane; split it with a seam curve (docs/geometry.md)");
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      Surface3::Jacobian j;
+      surface.at(ring[k], &j);
+      const double area = j.col(0).cross(j.col(1)).norm();
+      if (!(area > 1e-9 * j.squaredNorm()))
+        fail("its boundary reaches " + surface.singular_point() + " of surface '" + surface_name +
+             "' at " + where(out.point(loops[l][k])) + ", where the parameterization is singular");
+    }
+    rings.push_back(std::move(ring));
+  }
+  // The outer loop is the one of largest area in the parameter plane; the 2D generator wants
+  // it counter-clockwise there (17.3.1): if it is not, the patch is meshed in the (v, u)
+  // plane. The triangles' orientation follows the loops either way, so the domain stays on
+  // their positive side (the loops run counter-clockwise about the inward normal).
+  std::size_t outer = 0;
+  for (std::size_t l = 1; l < rings.size(); ++l)
+    if (std::abs(signed_area(rings[l])) > std::abs(signed_area(rings[outer]))) outer = l;
+  const bool swapped = signed_area(rings[outer]) < 0;
+  if (swapped)
+    for (auto& ring : rings)
+      for (Vector<2>& w : ring) std::swap(w[0], w[1]);
+  for (std::size_t l = 0; l < rings.size(); ++l) {
+    const double a = signed_area(rings[l]);
+    if (l != outer && !(a < 0))
+      fail("loop " + std::to_string(l) + " turns the same way as loop " + std::to_string(outer) +
+           ", which encloses it: a hole's loop turns the other way (docs/geometry.md)");
+    if (l == outer && !(a > 0)) fail("its outer loop encloses no area on its surface");
+  }
+  // The front: one point per node, even where a loop passes a node twice or two loops meet at
+  // one (a patch pinched at a vertex): two points at one place would leave the 2D generator a
+  // gap of zero width.
+  Front2 front;
+  std::vector<Id> global;  // of each front point
+  std::map<Id, Id> point_of;
+  for (std::size_t l = 0; l < rings.size(); ++l) {
+    std::vector<Id> points;
+    for (std::size_t k = 0; k < rings[l].size(); ++k) {
+      const auto [it, added] = point_of.emplace(loops[l][k], Id(front.points.size()));
+      if (added) {
+        front.points.push_back(rings[l][k]);
+        global.push_back(loops[l][k]);
+      }
+      points.push_back(it->second);
+    }
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      front.sides.push_back({points[k], points[(k + 1) % points.size()]});
+      front.markers.push_back(marker);
+    }
+  }
+  const PulledBackField pulled(surface, field, swapped);
+  Aft2Options options;
+  options.max_triangles = std::size_t(std::min(limits.max_triangles, 4e18));
+  Aft2Result result = advance_front_2d(front, pulled, options);
+  if (result.status != Aft2Result::Status::done)
+    throw WorkError(file + ": " + place +
+                    ": the 2D generator stalled in the parameter plane: " + result.message);
+  const ImproveStats improve = improve_mesh_2d(result.mesh, pulled, std::move(result.neighbours));
+  // Map onto the surface (17.3.13): new points by r, boundary points keep their ids.
+  const Mesh2& m = result.mesh;
+  for (Id v = Id(front.points.size()); v < m.num_verts(); ++v) {
+    const Vector<2> w = m.point(v);
+    global.push_back(out.add_vertex(surface.at(swapped ? Vector<2>(w[1], w[0]) : w, nullptr)));
+  }
+  for (Id c = 0; c < m.num_cells(); ++c) {
+    const auto t = m.cell(c);
+    out.add_facet({global[t[0]], global[t[1]], global[t[2]]}, marker);
+  }
+  if (improved) {
+    improved->swaps += improve.swaps;
+    improved->moves += improve.moves;
+    improved->splits += improve.splits;
+    improved->collapses += improve.collapses;
+  }
+  return m.num_cells();
+}
+
+void check_result(const Mesh3& out, const std::string& file, ClosedSurface* closed) {
+  // The patches' triangles must make a closed surface whose inside is the domain, as the 3D
+  // generator checks its input. A shell that check_closed_surface would turn means that the
+  // loops were given the wrong way round: an error in the file, not something to repair.
+  SurfaceCheckReport report;
+  ClosedSurface checked = check_closed_surface(out, file, &report);
+  if (report.flipped_shells > 0 || report.flipped_faces > 0)
+    throw InputError(file, "patches",
+                     "the loops turn clockwise about the inward normal: the domain would lie "
+                     "outside the surface; each loop runs counter-clockwise about the normal "
+                     "that points into the domain (docs/geometry.md)");
+  if (closed) *closed = std::move(checked);
+}
+
+}  // namespace detail
+
+namespace {
+
+class SurfaceMap final : public detail::PatchMap {
+ public:
+  explicit SurfaceMap(const Surface3& s) : s_(s) {}
+  Vector<2> parameters(const Vector<3>& x, const Vector<2>* near) const override {
+    return s_.parameters(x, near);
+  }
+  Vector<3> at(const Vector<2>& w, Surface3::Jacobian* j) const override { return s_.at(w, j); }
+  Vector<2> period() const override { return s_.period(); }
+  std::string singular_point() const override { return s_.singular_point(); }
+
+ private:
+  const Surface3& s_;
+};
+
+}  // namespace
+
 Mesh3 mesh_surfaces(const Geometry3& g, const SizeField<3>& field, const MeshLimits& limits,
                     SurfaceMeshStats* stats, ClosedSurface* closed) {
-  auto fail = [&](const std::string& place, const std::string& what) -> void {
-    throw InputError(g.file, place, what);
-  };
   Mesh3 out;
   for (const Vector<3>& v : g.vertices) out.add_vertex(v);
   // 17.3.10: each curve once, its nodes shared by the two patches it bounds. A curve gets at
@@ -76,142 +254,20 @@ Mesh3 mesh_surfaces(const Geometry3& g, const SizeField<3>& field, const MeshLim
     for (const auto& loop : p.loops)
       for (const GeometryPatch::Use& u : loop)
         least[u.curve] = std::max(least[u.curve], int((3 + loop.size() - 1) / loop.size()));
-  std::vector<std::vector<Id>> curve_nodes(g.curves.size());
-  double sides = 0;
-  for (std::size_t c = 0; c < g.curves.size(); ++c) {
-    std::vector<Vector<3>> nodes;
-    try {
-      nodes = discretize(g.curves[c], field, limits.max_boundary_sides - sides, least[c]);
-    } catch (const InputError& e) {
-      throw InputError(g.file, "curve '" + g.curve_names[c] + "'", e.what());
-    }
-    sides += double(nodes.size() - 1);
-    std::vector<Id>& ids = curve_nodes[c];
-    ids.push_back(g.curve_ends[c][0]);
-    for (std::size_t k = 1; k + 1 < nodes.size(); ++k) ids.push_back(out.add_vertex(nodes[k]));
-    ids.push_back(g.curve_ends[c][1]);
-  }
+  const std::vector<std::vector<Id>> curve_nodes = detail::discretize_curves(
+      g.curves, g.curve_ends, least, field, limits, g.file, g.curve_names, out);
   if (stats) {
     *stats = {};
     stats->curve_nodes = out.num_verts();
   }
-
   for (const GeometryPatch& p : g.patches) {
-    const std::string place = "patch '" + p.name + "'";
-    const Surface3& surface = g.surfaces[p.surface];
-    // The loops' nodes in order (each curve's last node is the next one's first).
-    std::vector<std::vector<Id>> loops;
-    for (const auto& loop : p.loops) {
-      std::vector<Id> ids;
-      for (const GeometryPatch::Use& u : loop) {
-        const std::vector<Id>& n = curve_nodes[u.curve];
-        if (u.reversed)
-          ids.insert(ids.end(), n.rbegin(), n.rend() - 1);
-        else
-          ids.insert(ids.end(), n.begin(), n.end() - 1);
-      }
-      loops.push_back(std::move(ids));
-    }
-    // The nodes in the parameter plane: each periodic parameter unwrapped along the loop, each
-    // loop started near the first loop's start. A loop that comes back a period away from its
-    // start goes round the surface: the patch is no region of the parameter plane.
-    const Vector<2> period = surface.period();
-    std::vector<std::vector<Vector<2>>> rings;
-    Vector<2> reference = Vector<2>::Zero();
-    for (std::size_t l = 0; l < loops.size(); ++l) {
-      std::vector<Vector<2>> ring;
-      for (Id v : loops[l]) {
-        const Vector<2>* near = ring.empty() ? (l == 0 ? nullptr : &reference) : &ring.back();
-        ring.push_back(surface.parameters(out.point(v), near));
-      }
-      if (l == 0) reference = ring.front();
-      const Vector<2> back = surface.parameters(out.point(loops[l].front()), &ring.back());
-      if ((back - ring.front()).norm() > 1e-9 * (1 + period.norm()))
-        fail(place, "loop " + std::to_string(l) + " goes around surface '" +
-                        g.surface_names[p.surface] +
-                        "' (it returns to its start a period away in the parameter plane): a "
-                        "patch must be a region of the parameter plane; split it with a seam "
-                        "curve (docs/geometry.md)");
-      for (std::size_t k = 0; k < ring.size(); ++k) {
-        Surface3::Jacobian j;
-        surface.at(ring[k], &j);
-        const double area = j.col(0).cross(j.col(1)).norm();
-        if (!(area > 1e-9 * j.squaredNorm()))
-          fail(place, "its boundary reaches " + surface.singular_point() + " of surface '" +
-                          g.surface_names[p.surface] + "' at " + where(out.point(loops[l][k])) +
-                          ", where the parameterization is singular");
-      }
-      rings.push_back(std::move(ring));
-    }
-    // The outer loop is the one of largest area in the parameter plane; the 2D generator wants
-    // it counter-clockwise there (17.3.1): if it is not, the patch is meshed in the (v, u)
-    // plane. The triangles' orientation follows the loops either way, so the domain stays on
-    // their positive side (the loops run counter-clockwise about the inward normal).
-    std::size_t outer = 0;
-    for (std::size_t l = 1; l < rings.size(); ++l)
-      if (std::abs(signed_area(rings[l])) > std::abs(signed_area(rings[outer]))) outer = l;
-    const bool swapped = signed_area(rings[outer]) < 0;
-    if (swapped)
-      for (auto& ring : rings)
-        for (Vector<2>& w : ring) std::swap(w[0], w[1]);
-    for (std::size_t l = 0; l < rings.size(); ++l) {
-      const double a = signed_area(rings[l]);
-      if (l != outer && !(a < 0))
-        fail(place, "loop " + std::to_string(l) + " turns the same way as loop " +
-                        std::to_string(outer) +
-                        ", which encloses it: a hole's loop turns the other way "
-                        "(docs/geometry.md)");
-      if (l == outer && !(a > 0)) fail(place, "its outer loop encloses no area on its surface");
-    }
-    Front2 front;
-    std::vector<Id> global;  // of each front point
-    for (std::size_t l = 0; l < rings.size(); ++l) {
-      const Id first = Id(front.points.size());
-      for (std::size_t k = 0; k < rings[l].size(); ++k) {
-        front.points.push_back(rings[l][k]);
-        global.push_back(loops[l][k]);
-        const Id a = first + Id(k), b = first + Id((k + 1) % rings[l].size());
-        front.sides.push_back({a, b});
-        front.markers.push_back(p.marker);
-      }
-    }
-    const PulledBackField pulled(surface, field, swapped);
-    Aft2Options options;
-    options.max_triangles = std::size_t(std::min(limits.max_triangles, 4e18));
-    Aft2Result result = advance_front_2d(front, pulled, options);
-    if (result.status != Aft2Result::Status::done)
-      throw WorkError(g.file + ": " + place +
-                      ": the 2D generator stalled in the parameter plane: " + result.message);
-    const ImproveStats improve = improve_mesh_2d(result.mesh, pulled, std::move(result.neighbours));
-    // Map onto the surface (17.3.13): new points by r, boundary points keep their ids.
-    const Mesh2& m = result.mesh;
-    for (Id v = Id(front.points.size()); v < m.num_verts(); ++v) {
-      const Vector<2> w = m.point(v);
-      global.push_back(out.add_vertex(surface.at(swapped ? Vector<2>(w[1], w[0]) : w)));
-    }
-    for (Id c = 0; c < m.num_cells(); ++c) {
-      const auto t = m.cell(c);
-      out.add_facet({global[t[0]], global[t[1]], global[t[2]]}, p.marker);
-    }
-    if (stats) {
-      stats->patch_triangles.push_back(m.num_cells());
-      stats->improve.swaps += improve.swaps;
-      stats->improve.moves += improve.moves;
-      stats->improve.splits += improve.splits;
-      stats->improve.collapses += improve.collapses;
-    }
+    const SurfaceMap map(g.surfaces[p.surface]);
+    const std::size_t triangles = detail::mesh_patch(
+        map, detail::loop_nodes(p.loops, curve_nodes), p.marker, g.surface_names[p.surface], field,
+        limits, g.file, "patch '" + p.name + "'", out, stats ? &stats->improve : nullptr);
+    if (stats) stats->patch_triangles.push_back(triangles);
   }
-  // The patches' triangles must make a closed surface whose inside is the domain, as the 3D
-  // generator checks its input. A shell that check_closed_surface would turn means that the
-  // loops were given the wrong way round: an error in the file, not something to repair.
-  SurfaceCheckReport report;
-  ClosedSurface checked = check_closed_surface(out, g.file, &report);
-  if (report.flipped_shells > 0 || report.flipped_faces > 0)
-    fail("patches",
-         "the loops turn clockwise about the inward normal: the domain would lie outside the "
-         "surface; each loop runs counter-clockwise about the normal that points into the "
-         "domain (docs/geometry.md)");
-  if (closed) *closed = std::move(checked);
+  detail::check_result(out, g.file, closed);
   return out;
 }
 

@@ -151,6 +151,49 @@ TEST(Cli, MeshOfASurfaceChecksItFirst) {
   EXPECT_NE(r.out.find("tetrahedra, 1320 boundary faces"), std::string::npos) << r.out;
 }
 
+// A surface remeshed to a spacing before it is filled (#9 point 3): --surface-only writes the
+// new surface (closed: 3 edges per 2 triangles, counted by the tool), the volume is valid;
+// without a spacing, or on a JSON file, it is bad usage named in one line.
+TEST(Cli, MeshRemeshesASurfaceFirst) {
+  const std::string surface = temp("remeshed-ball.mesh"), volume = temp("remeshed-ball-tets.mesh");
+  Result r = run("mesh " AFTMESH_CASES
+                 "/ball/surface.mesh --remesh-surface --size 0.12 "
+                 "--surface-only -o " +
+                 surface);
+  ASSERT_EQ(r.code, 0) << r.err;
+  unsigned long patches = 0, features = 0, charts = 0, vertices = 0, triangles = 0, edges = 0;
+  double angle = 0, percent = 0;
+  const std::size_t at = r.out.rfind(": ", r.out.find(" patches ("));
+  ASSERT_NE(at, std::string::npos) << r.out;
+  ASSERT_EQ(
+      std::sscanf(r.out.c_str() + at + 2,
+                  "%lu patches (%lu feature edges at %lf degrees), %lu charts; %lu surface "
+                  "vertices, %lu triangles; %lf%% of the %lu edges",
+                  &patches, &features, &angle, &charts, &vertices, &triangles, &percent, &edges),
+      8)
+      << r.out;
+  EXPECT_EQ(patches, 1u);
+  EXPECT_EQ(2 * edges, 3 * triangles);
+  EXPECT_GE(percent, 95.0);
+  r = run("plot " + surface + " -o " + temp("remeshed-ball.png"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  r = run("mesh " AFTMESH_CASES "/ball/surface.mesh --remesh-surface --size 0.12 -o " + volume);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("quality " + volume);
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  r = run("mesh " AFTMESH_CASES "/ball/surface.mesh --remesh-surface -o " + volume);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("--remesh-surface: needs --size H or --control FILE"), std::string::npos)
+      << r.err;
+  r = run("mesh " AFTMESH_CASES "/geo-cube/geometry.json --remesh-surface --size 0.1 -o " + volume);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("is for surface triangulations"), std::string::npos) << r.err;
+  r = run("mesh " AFTMESH_CASES "/ball/surface.mesh --surface-only -o " + volume);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--surface-only: is for 3D geometry files"), std::string::npos) << r.err;
+}
+
 // A mesh control file for a surface (#8 point 6): sources alone refine the sizes grown from
 // the boundary (more tetrahedra than without them, still valid); a constant with a line
 // source sets the spacing; --size and --control exclude each other.

@@ -12,6 +12,7 @@ aftmesh_add_fuzzer(gmsh_fuzz solver_io gmsh_fuzz.cpp)
 aftmesh_add_fuzzer(medit_fuzz solver_io medit_fuzz.cpp)
 aftmesh_add_fuzzer(medit_sol_fuzz solver_io medit_sol_fuzz.cpp)
 aftmesh_add_fuzzer(domain_fuzz remesh domain_fuzz.cpp)
+aftmesh_add_fuzzer(geometry_fuzz remesh geometry_fuzz.cpp)
 aftmesh_add_fuzzer(xdmf_fuzz solver_io xdmf_fuzz.cpp)
 aftmesh_add_fuzzer(hdf5_fuzz solver_io hdf5_fuzz.cpp)
 target_compile_definitions(hdf5_fuzz PRIVATE
@@ -22,5 +23,5 @@ aftmesh_add_fuzzer(stl_fuzz solver_io stl_fuzz.cpp)
 target_link_libraries(hdf5_fuzz PRIVATE HDF5::HDF5)
 target_link_libraries(cgns_fuzz PRIVATE HDF5::HDF5)
 add_custom_target(fuzzers
-  DEPENDS gmsh_fuzz medit_fuzz medit_sol_fuzz domain_fuzz xdmf_fuzz hdf5_fuzz cgns_fuzz
+  DEPENDS gmsh_fuzz medit_fuzz medit_sol_fuzz domain_fuzz geometry_fuzz xdmf_fuzz hdf5_fuzz cgns_fuzz
     stl_fuzz)

@@ -33,6 +33,10 @@ class Curve {
   // non-decreasing, the first 4 and the last 4 equal: clamped, so it starts at the first
   // control point and ends at the last).
   static Curve bspline(std::vector<Point> control, std::vector<double> knots, int marker);
+  // The cubic Hermite curve through `points` with the given end derivatives of each span (per
+  // unit parameter): span i runs from points[i] with derivative tangents[2 i] to points[i + 1]
+  // with tangents[2 i + 1]. Discretized as one piece, as a spline is.
+  static Curve hermite(std::vector<Point> points, std::vector<Point> tangents, int marker);
 
   Kind kind() const { return kind_; }
   int marker() const { return marker_; }

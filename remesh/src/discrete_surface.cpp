@@ -1,0 +1,478 @@
+// Discrete surfaces remeshed by the surface mesher of 17.3.13 (#9 point 3); the steps are in
+// remesh/include/aftmesh/remesh/discrete_surface.hpp.
+#include <aftmesh/core/error.hpp>
+#include <aftmesh/remesh/discrete_surface.hpp>
+#include <aftmesh/remesh/surface3d.hpp>
+
+#include <Eigen/Geometry>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <numbers>
+#include <optional>
+
+#include "patch_mesher.hpp"
+
+namespace aftmesh {
+namespace {
+
+using OMesh = OpenMesh::TriMesh_ArrayKernelT<OpenMesh::DefaultTraitsDouble>;
+constexpr double degree = std::numbers::pi / 180;
+
+// The old surface as the charts see it: positions, face normals, and each face's normals at
+// its corners (the normal of the smooth sector of faces around the corner's vertex, bounded by
+// feature edges), for the point-normal triangles.
+struct OldSurface {
+  const ClosedSurface* s = nullptr;
+  std::vector<Vector<3>> normal;         // per face
+  std::vector<Vector<3>> corner_normal;  // 3 per face
+  Vector<3> point(Id v) const {
+    return Vector<3>(s->coords[3 * std::size_t(v)], s->coords[3 * std::size_t(v) + 1],
+                     s->coords[3 * std::size_t(v) + 2]);
+  }
+  // The curved point-normal triangle of face f (Vlachos, Peters, Boyd and Mitchell, 2001) at
+  // barycentric coordinates l: a cubic Bezier triangle through the face's vertices, tangent
+  // there to the planes normal to the corner normals. A face whose corner normals are its own
+  // normal is flat.
+  Vector<3> pn_point(Id f, const Vector<3>& l) const {
+    const auto& t = s->faces[f];
+    const Vector<3> p[3] = {point(t[0]), point(t[1]), point(t[2])};
+    const Vector<3>* n = &corner_normal[3 * std::size_t(f)];
+    auto b = [&](int i, int j) {  // the control point near p[i] on the edge to p[j]
+      return (2 * p[i] + p[j] - (p[j] - p[i]).dot(n[i]) * n[i]) / 3;
+    };
+    const Vector<3> b210 = b(0, 1), b120 = b(1, 0), b021 = b(1, 2), b012 = b(2, 1), b102 = b(2, 0),
+                    b201 = b(0, 2);
+    const Vector<3> e = (b210 + b120 + b021 + b012 + b102 + b201) / 6;
+    const Vector<3> v = (p[0] + p[1] + p[2]) / 3;
+    const Vector<3> b111 = e + (e - v) / 2;
+    const double u = l[0], w = l[1], x = l[2];
+    return u * u * u * p[0] + w * w * w * p[1] + x * x * x * p[2] + 3 * u * u * w * b210 +
+           3 * u * w * w * b120 + 3 * w * w * x * b021 + 3 * w * x * x * b012 +
+           3 * u * x * x * b102 + 3 * u * u * x * b201 + 6 * u * w * x * b111;
+  }
+};
+
+// A chart: its faces projected onto the plane normal to its mean normal (the parameter
+// plane), and the way back: the point-normal triangle of the old face a parameter point falls
+// in. Faces are found through a uniform grid over the projected faces.
+class ChartMap final : public detail::PatchMap {
+ public:
+  ChartMap(const OldSurface& old, std::vector<Id> faces) : old_(old), faces_(std::move(faces)) {
+    Vector<3> n = Vector<3>::Zero();
+    origin_ = Vector<3>::Zero();
+    for (Id f : faces_) {
+      const auto& t = old_.s->faces[f];
+      const Vector<3> a = old_.point(t[0]), b = old_.point(t[1]), c = old_.point(t[2]);
+      n += (b - a).cross(c - a);
+      origin_ += (a + b + c) / 3;
+    }
+    origin_ /= double(faces_.size());
+    n.normalize();
+    Eigen::Index k = 0;
+    n.cwiseAbs().minCoeff(&k);
+    e1_ = (Vector<3>::Unit(k) - n[k] * n).normalized();
+    e2_ = n.cross(e1_);
+    // The grid: about two faces per cell.
+    lo_ = Vector<2>::Constant(std::numeric_limits<double>::infinity());
+    Vector<2> hi = -lo_;
+    for (Id f : faces_) {
+      std::array<Vector<2>, 3> w;
+      for (int i = 0; i < 3; ++i) {
+        w[i] = project(old_.point(old_.s->faces[f][i]));
+        lo_ = lo_.cwiseMin(w[i]);
+        hi = hi.cwiseMax(w[i]);
+      }
+      plane_.push_back(w);
+    }
+    const Vector<2> extent = (hi - lo_).cwiseMax(1e-300);
+    const double cells = std::max(1.0, double(faces_.size()) / 2);
+    cell_ = std::sqrt(extent.prod() / cells);
+    if (!(cell_ > 0)) cell_ = extent.maxCoeff();
+    nx_ = std::clamp(int(extent[0] / cell_) + 1, 1, 4096);
+    ny_ = std::clamp(int(extent[1] / cell_) + 1, 1, 4096);
+    grid_.resize(std::size_t(nx_) * ny_);
+    for (std::size_t i = 0; i < faces_.size(); ++i) {
+      Vector<2> a = plane_[i][0], b = a;
+      for (const Vector<2>& w : plane_[i]) a = a.cwiseMin(w), b = b.cwiseMax(w);
+      const auto [i0, j0] = cell_of(a);
+      const auto [i1, j1] = cell_of(b);
+      for (int x = i0; x <= i1; ++x)
+        for (int y = j0; y <= j1; ++y) grid_[std::size_t(y) * nx_ + x].push_back(int(i));
+    }
+  }
+
+  Vector<2> parameters(const Vector<3>& x, const Vector<2>*) const override { return project(x); }
+
+  Vector<3> at(const Vector<2>& w, Surface3::Jacobian* j) const override {
+    Vector<3> l = Vector<3>::Constant(1.0 / 3);
+    const std::size_t i = locate(w, &l);
+    const Id f = faces_[i];
+    if (j) {
+      // The old face's own map from the plane (affine): enough for the pulled-back metric.
+      const auto& t = old_.s->faces[f];
+      const Vector<3> a = old_.point(t[0]);
+      Eigen::Matrix<double, 3, 2> edges;
+      edges << old_.point(t[1]) - a, old_.point(t[2]) - a;
+      Matrix<2> plane;
+      plane << plane_[i][1] - plane_[i][0], plane_[i][2] - plane_[i][0];
+      *j = edges * plane.inverse();
+    }
+    return old_.pn_point(f, l);
+  }
+
+ private:
+  Vector<2> project(const Vector<3>& x) const {
+    return Vector<2>((x - origin_).dot(e1_), (x - origin_).dot(e2_));
+  }
+  std::pair<int, int> cell_of(const Vector<2>& w) const {
+    return {std::clamp(int((w[0] - lo_[0]) / cell_), 0, nx_ - 1),
+            std::clamp(int((w[1] - lo_[1]) / cell_), 0, ny_ - 1)};
+  }
+  // Barycentric coordinates of w in projected face i.
+  Vector<3> barycentric(std::size_t i, const Vector<2>& w) const {
+    const Vector<2>&a = plane_[i][0], &b = plane_[i][1], &c = plane_[i][2];
+    const double d = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+    const double l1 = ((w - a).x() * (c - a).y() - (w - a).y() * (c - a).x()) / d;
+    const double l2 = ((b - a).x() * (w - a).y() - (b - a).y() * (w - a).x()) / d;
+    return Vector<3>(1 - l1 - l2, l1, l2);
+  }
+  // The face that holds w (the one where w is deepest inside), searched in w's cell, then in
+  // rings of cells around it; a point just outside the chart (the boundary curves are curved,
+  // the old faces flat) takes the nearest face, its coordinates clamped.
+  std::size_t locate(const Vector<2>& w, Vector<3>* l) const {
+    const auto [ci, cj] = cell_of(w);
+    std::size_t best = 0;
+    double depth = -std::numeric_limits<double>::infinity();
+    for (int ring = 0; ring <= std::max(nx_, ny_); ++ring) {
+      for (int x = ci - ring; x <= ci + ring; ++x)
+        for (int y = cj - ring; y <= cj + ring; ++y) {
+          if (x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
+          if (std::max(std::abs(x - ci), std::abs(y - cj)) != ring) continue;
+          for (int i : grid_[std::size_t(y) * nx_ + x]) {
+            const Vector<3> b = barycentric(std::size_t(i), w);
+            if (b.minCoeff() > depth) depth = b.minCoeff(), best = std::size_t(i), *l = b;
+          }
+        }
+      if (depth >= -1e-12 || (ring >= 2 && depth > -std::numeric_limits<double>::infinity())) break;
+    }
+    *l = l->cwiseMax(0.0);
+    *l /= l->sum();
+    return best;
+  }
+
+  const OldSurface& old_;
+  std::vector<Id> faces_;
+  std::vector<std::array<Vector<2>, 3>> plane_;
+  Vector<3> origin_, e1_, e2_;
+  Vector<2> lo_;
+  double cell_ = 1;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::vector<int>> grid_;
+};
+
+}  // namespace
+
+Mesh3 remesh_surface(const Mesh3& surface, const SizeField<3>& field, const std::string& file,
+                     const DiscreteSurfaceOptions& options, DiscreteSurfaceStats* stats) {
+  const ClosedSurface cs = check_closed_surface(surface, file);
+  const std::size_t nf = cs.faces.size();
+  OldSurface old;
+  old.s = &cs;
+  // The surface data structure: OpenMesh's halfedges, for the walks around vertices and along
+  // chart boundaries.
+  OMesh om;
+  const std::size_t nv = cs.coords.size() / 3;
+  std::vector<OMesh::VertexHandle> vh(nv);
+  for (std::size_t v = 0; v < nv; ++v)
+    vh[v] =
+        om.add_vertex(OMesh::Point(cs.coords[3 * v], cs.coords[3 * v + 1], cs.coords[3 * v + 2]));
+  for (std::size_t f = 0; f < nf; ++f) {
+    const auto& t = cs.faces[f];
+    if (!om.add_face(vh[t[0]], vh[t[1]], vh[t[2]]).is_valid())
+      throw WorkError(file + ": face " + std::to_string(f) + " could not join the halfedge mesh");
+    const Vector<3> a = old.point(t[0]), b = old.point(t[1]), c = old.point(t[2]);
+    old.normal.push_back((b - a).cross(c - a).normalized());
+  }
+  auto face_of = [&](OMesh::HalfedgeHandle h) { return Id(om.face_handle(h).idx()); };
+  // 1. Feature edges: a change of marker, or a bend sharper than the feature angle.
+  const double feature_cos = std::cos(options.feature_angle * degree);
+  // Sharp edges bend by more than the feature angle; a marker change is a feature edge too,
+  // but the surface may be smooth across it.
+  std::vector<char> feature(om.n_edges(), 0), sharp(om.n_edges(), 0);
+  std::size_t features = 0;
+  for (const auto e : om.edges()) {
+    const Id f0 = face_of(om.halfedge_handle(e, 0)), f1 = face_of(om.halfedge_handle(e, 1));
+    sharp[e.idx()] = old.normal[f0].dot(old.normal[f1]) < feature_cos;
+    feature[e.idx()] = sharp[e.idx()] || cs.markers[f0] != cs.markers[f1];
+    features += feature[e.idx()];
+  }
+  // The corner normals: around each vertex, the sectors of faces between sharp edges, each
+  // with the angle-weighted mean of its faces' normals.
+  old.corner_normal.assign(3 * nf, Vector<3>::Zero());
+  auto corner = [&](Id f, std::size_t v) {
+    const auto& t = cs.faces[f];
+    return 3 * std::size_t(f) + (t[0] == Id(v) ? 0 : t[1] == Id(v) ? 1 : 2);
+  };
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (!om.halfedge_handle(vh[v]).is_valid()) continue;  // not on any face
+    // The outgoing halfedges in turn: h -> opposite(prev(h)); the edge crossed is prev(h)'s.
+    std::vector<OMesh::HalfedgeHandle> ring;
+    const OMesh::HalfedgeHandle h0 = om.halfedge_handle(vh[v]);
+    OMesh::HalfedgeHandle h = h0;
+    do {
+      ring.push_back(h);
+      h = om.opposite_halfedge_handle(om.prev_halfedge_handle(h));
+    } while (h != h0 && ring.size() <= nf);
+    const std::size_t d = ring.size();
+    std::size_t start = 0;  // a face just after a feature edge, if any
+    for (std::size_t i = 0; i < d; ++i)
+      if (sharp[om.edge_handle(om.prev_halfedge_handle(ring[(i + d - 1) % d])).idx()]) {
+        start = i;
+        break;
+      }
+    for (std::size_t k = 0; k < d;) {
+      std::vector<Id> sector;
+      Vector<3> n = Vector<3>::Zero();
+      do {
+        const OMesh::HalfedgeHandle hk = ring[(start + k) % d];
+        const Id f = face_of(hk);
+        sector.push_back(f);
+        const Vector<3> p = old.point(Id(v));
+        const Vector<3> a = old.point(Id(om.to_vertex_handle(hk).idx())) - p;
+        const Vector<3> b =
+            old.point(Id(om.from_vertex_handle(om.prev_halfedge_handle(hk)).idx())) - p;
+        n += std::atan2(a.cross(b).norm(), a.dot(b)) * old.normal[f];
+        ++k;
+      } while (k < d &&
+               !sharp[om.edge_handle(om.prev_halfedge_handle(ring[(start + k - 1) % d])).idx()]);
+      n.normalize();
+      for (Id f : sector) old.corner_normal[corner(f, v)] = n;
+    }
+  }
+  // 2. Patches and charts: faces joined across non-feature edges; a chart takes the faces whose
+  // normals are within the chart angle of its first face's (in index order: deterministic).
+  const double chart_cos = std::cos(options.chart_angle * degree);
+  std::vector<int> chart(nf, -1), patch(nf, -1);
+  int patches = 0, charts = 0;
+  for (std::size_t seed = 0; seed < nf; ++seed) {
+    if (patch[seed] >= 0) continue;
+    std::deque<Id> queue{Id(seed)};
+    patch[seed] = patches;
+    while (!queue.empty()) {
+      const Id f = queue.front();
+      queue.pop_front();
+      for (const auto h : om.fh_range(om.face_handle(int(f)))) {
+        if (feature[om.edge_handle(h).idx()]) continue;
+        const Id g = face_of(om.opposite_halfedge_handle(h));
+        if (patch[g] < 0) patch[g] = patches, queue.push_back(g);
+      }
+    }
+    ++patches;
+  }
+  std::vector<std::vector<Id>> chart_faces;
+  for (std::size_t seed = 0; seed < nf; ++seed) {
+    if (chart[seed] >= 0) continue;
+    const Vector<3> ns = old.normal[seed];
+    std::deque<Id> queue{Id(seed)};
+    chart[seed] = charts;
+    chart_faces.push_back({Id(seed)});
+    while (!queue.empty()) {
+      const Id f = queue.front();
+      queue.pop_front();
+      for (const auto h : om.fh_range(om.face_handle(int(f)))) {
+        if (feature[om.edge_handle(h).idx()]) continue;
+        const Id g = face_of(om.opposite_halfedge_handle(h));
+        if (chart[g] < 0 && old.normal[g].dot(ns) >= chart_cos) {
+          chart[g] = charts;
+          chart_faces.back().push_back(g);
+          queue.push_back(g);
+        }
+      }
+    }
+    ++charts;
+  }
+  // 3. Curves: chains of chart-boundary edges between corners (vertices with other than two
+  // such edges, or where three charts or more meet).
+  auto boundary = [&](OMesh::EdgeHandle e) {
+    return chart[face_of(om.halfedge_handle(e, 0))] != chart[face_of(om.halfedge_handle(e, 1))];
+  };
+  std::vector<char> is_corner(nv, 0);
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (!om.halfedge_handle(vh[v]).is_valid()) continue;
+    int count = 0;
+    std::vector<int> around;
+    for (const auto h : om.voh_range(vh[v])) {
+      count += boundary(om.edge_handle(h));
+      around.push_back(chart[face_of(h)]);
+    }
+    std::sort(around.begin(), around.end());
+    const auto distinct = std::unique(around.begin(), around.end()) - around.begin();
+    is_corner[v] = (count != 0 && count != 2) || distinct >= 3;
+  }
+  struct Chain {
+    std::vector<Id> vertices;   // old ids, first to last (equal when closed)
+    int left = -1, right = -1;  // the charts to its left and right (about the normal)
+  };
+  std::vector<Chain> chains;
+  std::vector<char> used(om.n_edges(), 0);
+  auto trace = [&](OMesh::HalfedgeHandle h) {
+    Chain c;
+    c.vertices.push_back(Id(om.from_vertex_handle(h).idx()));
+    c.left = chart[face_of(h)];
+    c.right = chart[face_of(om.opposite_halfedge_handle(h))];
+    for (;;) {
+      used[om.edge_handle(h).idx()] = 1;
+      const OMesh::VertexHandle w = om.to_vertex_handle(h);
+      c.vertices.push_back(Id(w.idx()));
+      if (is_corner[w.idx()] || w.idx() == int(c.vertices.front())) break;
+      OMesh::HalfedgeHandle next;
+      for (const auto g : om.voh_range(w))
+        if (!used[om.edge_handle(g).idx()] && boundary(om.edge_handle(g))) next = g;
+      if (!next.is_valid()) break;
+      h = next;
+    }
+    chains.push_back(std::move(c));
+  };
+  for (std::size_t v = 0; v < nv; ++v)
+    if (is_corner[v])
+      for (const auto h : om.voh_range(vh[v]))
+        if (!used[om.edge_handle(h).idx()] && boundary(om.edge_handle(h))) trace(h);
+  for (const auto e : om.edges())
+    if (!used[e.idx()] && boundary(e)) trace(om.halfedge_handle(e, 0));  // closed, no corner
+
+  // Each chain as a cubic Hermite curve through its old vertices. Where the surface is smooth
+  // across it (a chart boundary, a change of marker) the tangents are those of the point-normal
+  // triangles' edges, so the curve lies on the surface the charts map to; along a sharp edge
+  // the two sides' normals differ, and the tangents are the feature line's own (centred
+  // differences over the chords).
+  std::vector<Curve3> curves;
+  std::vector<std::array<Id, 2>> ends;
+  Mesh3 out;
+  std::vector<Id> new_id(nv, no_id);
+  auto vertex = [&](Id v) {
+    if (new_id[v] == no_id) new_id[v] = out.add_vertex(old.point(v));
+    return new_id[v];
+  };
+  for (const Chain& c : chains) {
+    const std::size_t k = c.vertices.size() - 1;  // spans
+    const bool closed = c.vertices.front() == c.vertices.back();
+    std::vector<Vector<3>> p;
+    for (Id v : c.vertices) p.push_back(old.point(v));
+    const OMesh::HalfedgeHandle h0 = om.find_halfedge(vh[c.vertices[0]], vh[c.vertices[1]]);
+    const bool along_feature = sharp[om.edge_handle(h0).idx()];
+    std::vector<Vector<3>> tangents(2 * k);
+    if (!along_feature) {
+      for (std::size_t i = 0; i < k; ++i) {
+        const OMesh::HalfedgeHandle h = om.find_halfedge(vh[c.vertices[i]], vh[c.vertices[i + 1]]);
+        const Id f = face_of(h);
+        const Vector<3> na = old.corner_normal[corner(f, c.vertices[i])];
+        const Vector<3> nb = old.corner_normal[corner(f, c.vertices[i + 1])];
+        const Vector<3> d = p[i + 1] - p[i];
+        tangents[2 * i] = d - d.dot(na) * na;
+        tangents[2 * i + 1] = d - d.dot(nb) * nb;
+      }
+    } else {
+      // The neighbour of a chain's end along the feature line beyond it: the far end of the
+      // feature edge there that continues the chain most nearly straight, if it turns by less
+      // than the feature angle (the line goes on through a chart corner, or past a vertex where
+      // a third feature line meets it); none at a true corner.
+      auto beyond = [&](Id v, Id other) -> std::optional<Vector<3>> {
+        const Vector<3> in = (old.point(v) - old.point(other)).normalized();
+        std::optional<Vector<3>> found;
+        double straightest = feature_cos;
+        for (const auto g : om.voh_range(vh[v])) {
+          const Id w = Id(om.to_vertex_handle(g).idx());
+          if (!sharp[om.edge_handle(g).idx()] || w == other) continue;
+          const double turn = in.dot((old.point(w) - old.point(v)).normalized());
+          if (turn > straightest) straightest = turn, found = old.point(w);
+        }
+        return found;
+      };
+      std::vector<Vector<3>> slope(k + 1);  // per unit length
+      for (std::size_t i = 0; i <= k; ++i) {
+        std::optional<Vector<3>> prev, next;
+        if (i > 0) prev = p[i - 1];
+        if (i < k) next = p[i + 1];
+        if (closed && i == 0) prev = p[k - 1];
+        if (closed && i == k) next = p[1];
+        if (!prev) prev = beyond(c.vertices[0], c.vertices[1]);
+        if (!next) next = beyond(c.vertices[k], c.vertices[k - 1]);
+        if (prev && next)
+          slope[i] = (*next - *prev) / ((*next - p[i]).norm() + (p[i] - *prev).norm());
+        else
+          slope[i] = next ? (*next - p[i]).normalized() : (p[i] - *prev).normalized();
+      }
+      for (std::size_t i = 0; i < k; ++i) {
+        const double h = (p[i + 1] - p[i]).norm();
+        tangents[2 * i] = slope[i] * h;
+        tangents[2 * i + 1] = slope[i + 1] * h;
+      }
+    }
+    curves.push_back(Curve3::hermite(p, tangents, 0));
+    ends.push_back({vertex(c.vertices.front()), vertex(c.vertices.back())});
+  }
+  // Each chart's loops: the curves with the chart on their left run forward, the others
+  // backward; joined end to start.
+  const std::size_t n_charts = std::size_t(charts);
+  std::vector<std::vector<GeometryPatch::Use>> uses(n_charts);
+  for (std::size_t c = 0; c < chains.size(); ++c) {
+    uses[std::size_t(chains[c].left)].push_back({int(c), false});
+    uses[std::size_t(chains[c].right)].push_back({int(c), true});
+  }
+  std::vector<std::vector<std::vector<GeometryPatch::Use>>> loops(n_charts);
+  std::vector<int> least(curves.size(), 1);
+  auto first_of = [&](const GeometryPatch::Use& u) { return ends[u.curve][u.reversed ? 1 : 0]; };
+  auto last_of = [&](const GeometryPatch::Use& u) { return ends[u.curve][u.reversed ? 0 : 1]; };
+  for (int k = 0; k < charts; ++k) {
+    std::vector<GeometryPatch::Use>& left = uses[std::size_t(k)];
+    std::vector<char> taken(left.size(), 0);
+    for (std::size_t s = 0; s < left.size(); ++s) {
+      if (taken[s]) continue;
+      std::vector<GeometryPatch::Use> loop{left[s]};
+      taken[s] = 1;
+      while (last_of(loop.back()) != first_of(loop.front())) {
+        std::size_t next = left.size();
+        for (std::size_t t = 0; t < left.size() && next == left.size(); ++t)
+          if (!taken[t] && first_of(left[t]) == last_of(loop.back())) next = t;
+        if (next == left.size())
+          throw WorkError(file + ": chart " + std::to_string(k) +
+                          ": its boundary curves do not close into loops");
+        taken[next] = 1;
+        loop.push_back(left[next]);
+      }
+      for (const GeometryPatch::Use& u : loop)
+        least[u.curve] = std::max(least[u.curve], int((3 + loop.size() - 1) / loop.size()));
+      loops[std::size_t(k)].push_back(std::move(loop));
+    }
+  }
+  const std::vector<std::vector<Id>> curve_nodes =
+      detail::discretize_curves(curves, ends, least, field, options.limits, file, {}, out);
+  // 4. Each chart meshed in its plane and mapped back onto the old surface.
+  for (int k = 0; k < charts; ++k) {
+    const ChartMap map(old, chart_faces[std::size_t(k)]);
+    detail::mesh_patch(map, detail::loop_nodes(loops[std::size_t(k)], curve_nodes),
+                       cs.markers[chart_faces[std::size_t(k)].front()],
+                       "chart " + std::to_string(k), field, options.limits, file,
+                       "chart " + std::to_string(k), out, nullptr);
+  }
+  // The new triangles follow the old surface, but where it is thinner than the spacing asked
+  // for (a wing's trailing edge at a coarse size) the two sides' new triangles can cross.
+  try {
+    detail::check_result(out, file, nullptr);
+  } catch (const InputError& e) {
+    throw WorkError(file + ": the remeshed surface is no closed surface (its new " + e.place() +
+                    ": " + e.what() + "): is the spacing too coarse for a thin part of it?");
+  }
+  if (stats) {
+    stats->patches = std::size_t(patches);
+    stats->charts = std::size_t(charts);
+    stats->curves = curves.size();
+    stats->feature_edges = features;
+  }
+  return out;
+}
+
+}  // namespace aftmesh
