@@ -112,12 +112,12 @@ int remesh_and_fill(const MeshSurfaceOptions& o) {
   const ClosedSurface surface = check_closed_surface(triangles, o.surface, &report);
   const SurfaceQuality quality = surface_quality(triangles, *field);
   std::printf(
-      "%s: %zu patches (%zu feature edges at %g degrees), %zu charts; %u surface "
-      "vertices, %u triangles; %.1f%% of the %zu edges of metric length in [1/sqrt2, "
+      "%s: %zu patches (%zu feature edges at %g degrees), %zu charts (%zu harmonic); %u "
+      "surface vertices, %u triangles; %.1f%% of the %zu edges of metric length in [1/sqrt2, "
       "sqrt2], smallest angle %.1f degrees\n",
       o.surface.c_str(), stats.patches, stats.feature_edges, o.feature_angle, stats.charts,
-      triangles.num_verts(), triangles.num_facets(), 100 * quality.in_band, quality.edges,
-      quality.min_angle);
+      stats.harmonic_charts, triangles.num_verts(), triangles.num_facets(), 100 * quality.in_band,
+      quality.edges, quality.min_angle);
   if (o.surface_only) {
     {
       Progress progress("writing " + o.output);

@@ -5,6 +5,7 @@
 #include <aftmesh/remesh/surface3d.hpp>
 
 #include <Eigen/Geometry>
+#include <Eigen/SparseLU>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <algorithm>
 #include <cmath>
@@ -60,6 +61,7 @@ struct OldSurface {
 // in. Faces are found through a uniform grid over the projected faces.
 class ChartMap final : public detail::PatchMap {
  public:
+  // A planar chart: the faces projected onto the plane normal to their mean normal.
   ChartMap(const OldSurface& old, std::vector<Id> faces) : old_(old), faces_(std::move(faces)) {
     Vector<3> n = Vector<3>::Zero();
     origin_ = Vector<3>::Zero();
@@ -75,36 +77,46 @@ class ChartMap final : public detail::PatchMap {
     n.cwiseAbs().minCoeff(&k);
     e1_ = (Vector<3>::Unit(k) - n[k] * n).normalized();
     e2_ = n.cross(e1_);
-    // The grid: about two faces per cell.
-    lo_ = Vector<2>::Constant(std::numeric_limits<double>::infinity());
-    Vector<2> hi = -lo_;
     for (Id f : faces_) {
       std::array<Vector<2>, 3> w;
-      for (int i = 0; i < 3; ++i) {
-        w[i] = project(old_.point(old_.s->faces[f][i]));
-        lo_ = lo_.cwiseMin(w[i]);
-        hi = hi.cwiseMax(w[i]);
-      }
+      for (int i = 0; i < 3; ++i) w[i] = project(old_.point(old_.s->faces[f][i]));
       plane_.push_back(w);
     }
-    const Vector<2> extent = (hi - lo_).cwiseMax(1e-300);
-    const double cells = std::max(1.0, double(faces_.size()) / 2);
-    cell_ = std::sqrt(extent.prod() / cells);
-    if (!(cell_ > 0)) cell_ = extent.maxCoeff();
-    nx_ = std::clamp(int(extent[0] / cell_) + 1, 1, 4096);
-    ny_ = std::clamp(int(extent[1] / cell_) + 1, 1, 4096);
-    grid_.resize(std::size_t(nx_) * ny_);
-    for (std::size_t i = 0; i < faces_.size(); ++i) {
-      Vector<2> a = plane_[i][0], b = a;
-      for (const Vector<2>& w : plane_[i]) a = a.cwiseMin(w), b = b.cwiseMax(w);
-      const auto [i0, j0] = cell_of(a);
-      const auto [i1, j1] = cell_of(b);
-      for (int x = i0; x <= i1; ++x)
-        for (int y = j0; y <= j1; ++y) grid_[std::size_t(y) * nx_ + x].push_back(int(i));
-    }
+    build_grid();
+  }
+  // A harmonic chart: the faces at their corners' parameters (a disk's mean value map), with
+  // the boundary polygon (old vertices in order) and its parameters, for the parameters of
+  // points on the boundary curves.
+  struct Harmonic {
+    std::vector<std::array<Vector<2>, 3>> corners;  // per face
+    std::vector<Vector<3>> ring;
+    std::vector<Vector<2>> ring_at;
+  };
+  ChartMap(const OldSurface& old, std::vector<Id> faces, Harmonic h)
+      : old_(old),
+        faces_(std::move(faces)),
+        plane_(std::move(h.corners)),
+        harmonic_(true),
+        ring_(std::move(h.ring)),
+        ring_at_(std::move(h.ring_at)) {
+    build_grid();
   }
 
-  Vector<2> parameters(const Vector<3>& x, const Vector<2>*) const override { return project(x); }
+  Vector<2> parameters(const Vector<3>& x, const Vector<2>*) const override {
+    if (!harmonic_) return project(x);
+    // A point of the boundary curves: on (or next to) a side of the boundary polygon, at the
+    // parameters interpolated along that side.
+    double best = std::numeric_limits<double>::infinity();
+    Vector<2> u = ring_at_[0];
+    for (std::size_t i = 0; i < ring_.size(); ++i) {
+      const std::size_t j = (i + 1) % ring_.size();
+      const Vector<3> d = ring_[j] - ring_[i];
+      const double t = std::clamp((x - ring_[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      const double e = (ring_[i] + t * d - x).squaredNorm();
+      if (e < best) best = e, u = (1 - t) * ring_at_[i] + t * ring_at_[j];
+    }
+    return u;
+  }
 
   Vector<3> at(const Vector<2>& w, Surface3::Jacobian* j) const override {
     Vector<3> l = Vector<3>::Constant(1.0 / 3);
@@ -124,6 +136,28 @@ class ChartMap final : public detail::PatchMap {
   }
 
  private:
+  // The grid: about two faces per cell.
+  void build_grid() {
+    lo_ = Vector<2>::Constant(std::numeric_limits<double>::infinity());
+    Vector<2> hi = -lo_;
+    for (const auto& w : plane_)
+      for (const Vector<2>& p : w) lo_ = lo_.cwiseMin(p), hi = hi.cwiseMax(p);
+    const Vector<2> extent = (hi - lo_).cwiseMax(1e-300);
+    const double cells = std::max(1.0, double(faces_.size()) / 2);
+    cell_ = std::sqrt(extent.prod() / cells);
+    if (!(cell_ > 0)) cell_ = extent.maxCoeff();
+    nx_ = std::clamp(int(extent[0] / cell_) + 1, 1, 4096);
+    ny_ = std::clamp(int(extent[1] / cell_) + 1, 1, 4096);
+    grid_.resize(std::size_t(nx_) * ny_);
+    for (std::size_t i = 0; i < faces_.size(); ++i) {
+      Vector<2> a = plane_[i][0], b = a;
+      for (const Vector<2>& w : plane_[i]) a = a.cwiseMin(w), b = b.cwiseMax(w);
+      const auto [i0, j0] = cell_of(a);
+      const auto [i1, j1] = cell_of(b);
+      for (int x = i0; x <= i1; ++x)
+        for (int y = j0; y <= j1; ++y) grid_[std::size_t(y) * nx_ + x].push_back(int(i));
+    }
+  }
   Vector<2> project(const Vector<3>& x) const {
     return Vector<2>((x - origin_).dot(e1_), (x - origin_).dot(e2_));
   }
@@ -166,12 +200,120 @@ class ChartMap final : public detail::PatchMap {
   const OldSurface& old_;
   std::vector<Id> faces_;
   std::vector<std::array<Vector<2>, 3>> plane_;
-  Vector<3> origin_, e1_, e2_;
+  Vector<3> origin_ = Vector<3>::Zero(), e1_ = Vector<3>::UnitX(), e2_ = Vector<3>::UnitY();
+  bool harmonic_ = false;
+  std::vector<Vector<3>> ring_;     // harmonic: the boundary polygon
+  std::vector<Vector<2>> ring_at_;  // and its parameters
   Vector<2> lo_;
   double cell_ = 1;
   int nx_ = 1, ny_ = 1;
   std::vector<std::vector<int>> grid_;
 };
+
+// The mean value map of a patch that is a topological disk (Floater 2003): its boundary onto
+// the circle of the same length, at arc-length steps, and each inner vertex the mean value
+// combination of its neighbours (weights (tan(a/2) + tan(b/2)) / |xj - xi|, all positive), a
+// one-to-one map for any such patch since the circle is convex. `at_vertex` receives the
+// parameters of the patch's vertices, `boundary` its boundary vertices in order (counter-
+// clockwise about the faces' normals, as the circle runs). False, with nothing made, when the
+// patch is no disk (another Euler characteristic, several boundary loops, a pinched boundary)
+// or the solve does not give every face a positive area.
+bool mean_value_map(const OMesh& om, const OldSurface& old, const std::vector<Id>& faces,
+                    const std::vector<int>& patch, int p, std::vector<Vector<2>>* at_vertex,
+                    std::vector<Id>* boundary) {
+  auto inside = [&](OMesh::HalfedgeHandle h) {
+    const OMesh::FaceHandle f = om.face_handle(h);
+    return f.is_valid() && patch[std::size_t(f.idx())] == p;
+  };
+  std::vector<Id> verts;
+  std::size_t twice_edges = 0;  // interior edges count twice, boundary edges once
+  std::size_t boundary_halfedges = 0;
+  OMesh::HalfedgeHandle start;
+  for (Id f : faces)
+    for (const auto h : om.fh_range(om.face_handle(int(f)))) {
+      verts.push_back(Id(om.to_vertex_handle(h).idx()));
+      const bool open = !inside(om.opposite_halfedge_handle(h));
+      twice_edges += open ? 2 : 1;
+      if (open) {
+        ++boundary_halfedges;
+        if (!start.is_valid()) start = h;
+      }
+    }
+  std::sort(verts.begin(), verts.end());
+  verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+  const long euler = long(verts.size()) - long(twice_edges / 2) + long(faces.size());
+  if (euler != 1 || !start.is_valid()) return false;
+  // The boundary loop, walked inside the patch: from a boundary halfedge, turn about its end
+  // until the next boundary halfedge.
+  std::vector<Id> loop;
+  std::vector<char> on_loop(old.s->coords.size() / 3, 0);
+  OMesh::HalfedgeHandle h = start;
+  do {
+    const Id v = Id(om.from_vertex_handle(h).idx());
+    if (on_loop[v]) return false;  // pinched
+    on_loop[v] = 1;
+    loop.push_back(v);
+    OMesh::HalfedgeHandle g = om.next_halfedge_handle(h);
+    while (inside(om.opposite_halfedge_handle(g)))
+      g = om.next_halfedge_handle(om.opposite_halfedge_handle(g));
+    h = g;
+  } while (h != start && loop.size() <= boundary_halfedges);
+  if (loop.size() != boundary_halfedges) return false;  // more than one boundary loop
+  // The boundary on the circle of its own length.
+  std::vector<double> s{0};
+  for (std::size_t i = 0; i < loop.size(); ++i)
+    s.push_back(s.back() + (old.point(loop[(i + 1) % loop.size()]) - old.point(loop[i])).norm());
+  const double length = s.back(), radius = length / (2 * std::numbers::pi);
+  std::vector<Vector<2>>& u = *at_vertex;
+  for (std::size_t i = 0; i < loop.size(); ++i) {
+    const double a = 2 * std::numbers::pi * s[i] / length;
+    u[loop[i]] = radius * Vector<2>(std::cos(a), std::sin(a));
+  }
+  // The inner vertices: one row each.
+  std::vector<Id> row(on_loop.size(), no_id);
+  std::vector<Id> inner;
+  for (Id v : verts)
+    if (!on_loop[v]) row[v] = Id(inner.size()), inner.push_back(v);
+  if (!inner.empty()) {
+    std::vector<Eigen::Triplet<double>> entries;
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(Eigen::Index(inner.size()), 2);
+    auto angle_at = [&](Id i, Id j, Id k) {  // at x_i between x_j and x_k
+      const Vector<3> a = old.point(j) - old.point(i), b = old.point(k) - old.point(i);
+      return std::atan2(a.cross(b).norm(), a.dot(b));
+    };
+    for (std::size_t r = 0; r < inner.size(); ++r) {
+      const Id i = inner[r];
+      for (const auto g : om.voh_range(OMesh::VertexHandle(int(i)))) {
+        const Id j = Id(om.to_vertex_handle(g).idx());
+        const Id k = Id(om.to_vertex_handle(om.next_halfedge_handle(g)).idx());
+        const OMesh::HalfedgeHandle o = om.opposite_halfedge_handle(g);
+        const Id l = Id(om.to_vertex_handle(om.next_halfedge_handle(o)).idx());
+        const double w = (std::tan(angle_at(i, j, k) / 2) + std::tan(angle_at(i, l, j) / 2)) /
+                         (old.point(j) - old.point(i)).norm();
+        entries.emplace_back(Eigen::Index(r), Eigen::Index(r), w);
+        if (row[j] != no_id)
+          entries.emplace_back(Eigen::Index(r), Eigen::Index(row[j]), -w);
+        else
+          rhs.row(Eigen::Index(r)) += w * u[j].transpose();
+      }
+    }
+    Eigen::SparseMatrix<double> a(Eigen::Index(inner.size()), Eigen::Index(inner.size()));
+    a.setFromTriplets(entries.begin(), entries.end());
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+    lu.compute(a);
+    if (lu.info() != Eigen::Success) return false;
+    const Eigen::MatrixXd x = lu.solve(rhs);
+    if (lu.info() != Eigen::Success || !x.allFinite()) return false;
+    for (std::size_t r = 0; r < inner.size(); ++r) u[inner[r]] = x.row(Eigen::Index(r)).transpose();
+  }
+  for (Id f : faces) {
+    const auto& t = old.s->faces[f];
+    const Vector<2> a = u[t[1]] - u[t[0]], b = u[t[2]] - u[t[0]];
+    if (!(a.x() * b.y() - a.y() * b.x() > 0)) return false;
+  }
+  *boundary = std::move(loop);
+  return true;
+}
 
 }  // namespace
 
@@ -272,27 +414,67 @@ Mesh3 remesh_surface(const Mesh3& surface, const SizeField<3>& field, const std:
     }
     ++patches;
   }
+  // Each patch one chart when it can be: planar when its normals are all within the chart
+  // angle of their mean, else harmonic (a mean value map) when it is a disk; otherwise charts
+  // of a normal cone, grown from their first face (in index order: deterministic).
+  std::vector<std::vector<Id>> patch_faces(static_cast<std::size_t>(patches));
+  for (std::size_t f = 0; f < nf; ++f) patch_faces[std::size_t(patch[f])].push_back(Id(f));
   std::vector<std::vector<Id>> chart_faces;
-  for (std::size_t seed = 0; seed < nf; ++seed) {
-    if (chart[seed] >= 0) continue;
-    const Vector<3> ns = old.normal[seed];
-    std::deque<Id> queue{Id(seed)};
-    chart[seed] = charts;
-    chart_faces.push_back({Id(seed)});
-    while (!queue.empty()) {
-      const Id f = queue.front();
-      queue.pop_front();
-      for (const auto h : om.fh_range(om.face_handle(int(f)))) {
-        if (feature[om.edge_handle(h).idx()]) continue;
-        const Id g = face_of(om.opposite_halfedge_handle(h));
-        if (chart[g] < 0 && old.normal[g].dot(ns) >= chart_cos) {
-          chart[g] = charts;
-          chart_faces.back().push_back(g);
-          queue.push_back(g);
+  std::vector<std::optional<ChartMap::Harmonic>> harmonic;  // per chart, when it is one
+  std::vector<Vector<2>> harmonic_at(nv, Vector<2>::Zero());
+  std::size_t harmonic_charts = 0;
+  for (int p = 0; p < patches; ++p) {
+    const std::vector<Id>& faces = patch_faces[std::size_t(p)];
+    Vector<3> mean = Vector<3>::Zero();
+    for (Id f : faces) {
+      const auto& t = cs.faces[f];
+      mean += (old.point(t[1]) - old.point(t[0])).cross(old.point(t[2]) - old.point(t[0]));
+    }
+    mean.normalize();
+    bool flat = true;
+    for (Id f : faces) flat = flat && old.normal[f].dot(mean) >= chart_cos;
+    std::vector<Id> loop;
+    if (flat || mean_value_map(om, old, faces, patch, p, &harmonic_at, &loop)) {
+      for (Id f : faces) chart[f] = charts;
+      chart_faces.push_back(faces);
+      harmonic.emplace_back();
+      if (!flat) {
+        // Copied now: the next patch's map overwrites the vertices the two share.
+        ChartMap::Harmonic& h = harmonic.back().emplace();
+        for (Id f : faces)
+          h.corners.push_back({harmonic_at[cs.faces[f][0]], harmonic_at[cs.faces[f][1]],
+                               harmonic_at[cs.faces[f][2]]});
+        for (Id v : loop) {
+          h.ring.push_back(old.point(v));
+          h.ring_at.push_back(harmonic_at[v]);
+        }
+        ++harmonic_charts;
+      }
+      ++charts;
+      continue;
+    }
+    for (Id seed : faces) {
+      if (chart[seed] >= 0) continue;
+      const Vector<3> ns = old.normal[seed];
+      std::deque<Id> queue{seed};
+      chart[seed] = charts;
+      chart_faces.push_back({seed});
+      harmonic.emplace_back();
+      while (!queue.empty()) {
+        const Id f = queue.front();
+        queue.pop_front();
+        for (const auto h : om.fh_range(om.face_handle(int(f)))) {
+          if (feature[om.edge_handle(h).idx()]) continue;
+          const Id g = face_of(om.opposite_halfedge_handle(h));
+          if (chart[g] < 0 && old.normal[g].dot(ns) >= chart_cos) {
+            chart[g] = charts;
+            chart_faces.back().push_back(g);
+            queue.push_back(g);
+          }
         }
       }
+      ++charts;
     }
-    ++charts;
   }
   // 3. Curves: chains of chart-boundary edges between corners (vertices with other than two
   // such edges, or where three charts or more meet).
@@ -452,7 +634,9 @@ Mesh3 remesh_surface(const Mesh3& surface, const SizeField<3>& field, const std:
       detail::discretize_curves(curves, ends, least, field, options.limits, file, {}, out);
   // 4. Each chart meshed in its plane and mapped back onto the old surface.
   for (int k = 0; k < charts; ++k) {
-    const ChartMap map(old, chart_faces[std::size_t(k)]);
+    const std::vector<Id>& faces = chart_faces[std::size_t(k)];
+    const ChartMap map = harmonic[std::size_t(k)] ? ChartMap(old, faces, *harmonic[std::size_t(k)])
+                                                  : ChartMap(old, faces);
     detail::mesh_patch(map, detail::loop_nodes(loops[std::size_t(k)], curve_nodes),
                        cs.markers[chart_faces[std::size_t(k)].front()],
                        "chart " + std::to_string(k), field, options.limits, file,
@@ -469,6 +653,7 @@ Mesh3 remesh_surface(const Mesh3& surface, const SizeField<3>& field, const std:
   if (stats) {
     stats->patches = std::size_t(patches);
     stats->charts = std::size_t(charts);
+    stats->harmonic_charts = harmonic_charts;
     stats->curves = curves.size();
     stats->feature_edges = features;
   }

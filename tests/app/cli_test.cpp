@@ -161,18 +161,22 @@ TEST(Cli, MeshRemeshesASurfaceFirst) {
                  "--surface-only -o " +
                  surface);
   ASSERT_EQ(r.code, 0) << r.err;
-  unsigned long patches = 0, features = 0, charts = 0, vertices = 0, triangles = 0, edges = 0;
+  unsigned long patches = 0, features = 0, charts = 0, harmonic = 0, vertices = 0, triangles = 0,
+                edges = 0;
   double angle = 0, percent = 0;
   const std::size_t at = r.out.rfind(": ", r.out.find(" patches ("));
   ASSERT_NE(at, std::string::npos) << r.out;
   ASSERT_EQ(
       std::sscanf(r.out.c_str() + at + 2,
-                  "%lu patches (%lu feature edges at %lf degrees), %lu charts; %lu surface "
-                  "vertices, %lu triangles; %lf%% of the %lu edges",
-                  &patches, &features, &angle, &charts, &vertices, &triangles, &percent, &edges),
-      8)
+                  "%lu patches (%lu feature edges at %lf degrees), %lu charts (%lu harmonic); "
+                  "%lu surface vertices, %lu triangles; %lf%% of the %lu edges",
+                  &patches, &features, &angle, &charts, &harmonic, &vertices, &triangles, &percent,
+                  &edges),
+      9)
       << r.out;
   EXPECT_EQ(patches, 1u);
+  EXPECT_EQ(harmonic, 0u);  // a closed patch: cut into projected charts
+  EXPECT_GT(charts, 4u);
   EXPECT_EQ(2 * edges, 3 * triangles);
   EXPECT_GE(percent, 95.0);
   r = run("plot " + surface + " -o " + temp("remeshed-ball.png"));

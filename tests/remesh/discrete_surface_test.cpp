@@ -59,6 +59,31 @@ TEST(DiscreteSurface, SphereAtHalfTheEdgeLengthLiesOnTheSphere) {
   EXPECT_GT(q.min_angle, 15);
 }
 
+// The two hemispheres of geo-sphere, each a disk: one chart each by the mean value map, and
+// the new vertices again nearer the sphere than the old edges' midpoints.
+TEST(DiscreteSurface, HemispheresByTheMeanValueMap) {
+  const Geometry3 geometry = geometry_from_json(
+      read_json_file(std::string(AFTMESH_CASES) + "/geo-sphere/geometry.json"), "g");
+  const Mesh3 old = mesh_surfaces(geometry, *geometry.spacing);
+  double closest_midpoint = std::numeric_limits<double>::infinity();
+  for (Id f = 0; f < old.num_facets(); ++f)
+    for (int k = 0; k < 3; ++k)
+      closest_midpoint = std::min(
+          closest_midpoint,
+          1 - (0.5 * (old.point(old.facet(f)[k]) + old.point(old.facet(f)[(k + 1) % 3]))).norm());
+  const ConstantSizeField<3> field(MeshParameters<3>::isotropic(mean_edge(old) / 2));
+  DiscreteSurfaceStats stats;
+  const Mesh3 m = remesh_surface(old, field, "hemispheres", {}, &stats);
+  EXPECT_EQ(stats.patches, 2u);
+  EXPECT_EQ(stats.harmonic_charts, 2u);
+  double worst = 0;
+  for (Id v = 0; v < m.num_verts(); ++v) worst = std::max(worst, std::abs(m.point(v).norm() - 1));
+  EXPECT_LT(worst, closest_midpoint);
+  const SurfaceQuality q = surface_quality(m, field);
+  EXPECT_GE(q.in_band, 0.95);
+  EXPECT_GT(q.min_angle, 25);
+}
+
 // The cube with a cylindrical hole, meshed from its geometry at 0.08 and remeshed from that
 // triangulation at 0.05: the eight patches' markers kept, the flat faces flat, the hole on its
 // cylinder, and the feature curves (the twelve edges, the two rims) edges of the new mesh.
@@ -70,6 +95,8 @@ TEST(DiscreteSurface, CubeWithHoleKeepsPatchesAndFeatureCurves) {
   DiscreteSurfaceStats stats;
   const Mesh3 m = remesh_surface(old, field, "cube-hole", {}, &stats);
   EXPECT_EQ(stats.patches, 8u);
+  EXPECT_EQ(stats.charts, 8u);  // the faces planar, the hole's two halves harmonic
+  EXPECT_EQ(stats.harmonic_charts, 2u);
   const std::set<int> markers(m.facet_marker.begin(), m.facet_marker.end());
   EXPECT_EQ(markers, (std::set<int>(old.facet_marker.begin(), old.facet_marker.end())));
   // Distance of x to what marker `marker` stands for: a face of the cube or the hole's wall.

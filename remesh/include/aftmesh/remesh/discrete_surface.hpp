@@ -5,9 +5,12 @@
 //
 //  1. Patches: the faces split by their markers and by a feature angle (an edge whose faces'
 //     normals differ by more is a feature edge); feature edges are kept as curves.
-//  2. Charts: each patch split further into charts whose face normals lie within a cone about
-//     the chart's first face's normal, each parameterized by its projection onto the plane
-//     normal to its mean normal (a planar projection, one-to-one for such a chart).
+//  2. Charts, each with its parameter plane: a patch whose normals all lie within the chart
+//     angle of their mean is one chart, projected onto the plane normal to that mean (planar
+//     projection); a curved patch that is a topological disk is one chart, mapped onto a disk
+//     by a mean value map (Floater 2003: a harmonic-like map, one-to-one); any other patch (a
+//     closed one, a curved annulus) is split into charts whose normals lie within the chart
+//     angle of their first face's, each projected onto its plane.
 //  3. Curves: the chains of chart-boundary edges between corners (where three charts meet);
 //     each a cubic Hermite curve through the old vertices, discretized once (17.3.10) and
 //     shared by its two charts.
@@ -16,9 +19,9 @@
 //     point-normal triangle (Vlachos et al. 2001) of the old triangle they fall in, which
 //     interpolates the old vertices and their normals, so that the new vertices follow the
 //     curved surface the old one approximated rather than its flat facets.
-// Departures from #9's wording: charts of a normal cone with planar projections take the place
-// of harmonic or conformal maps (a chart is split rather than flattened); the data structure is
-// OpenMesh's (TriMesh_ArrayKernelT), for the adjacency walks.
+// The data structure is OpenMesh's (TriMesh_ArrayKernelT), for the adjacency walks. Departure:
+// curved patches that are no disks are cut into projected charts rather than cut into a disk
+// and mapped (the charts' boundaries become curves of the new mesh, inside the patch).
 #include <aftmesh/core/mesh.hpp>
 #include <aftmesh/metric/size_field.hpp>
 #include <aftmesh/remesh/geometry3d.hpp>
@@ -36,6 +39,7 @@ struct DiscreteSurfaceOptions {
 
 struct DiscreteSurfaceStats {
   std::size_t patches = 0, charts = 0, curves = 0, feature_edges = 0;
+  std::size_t harmonic_charts = 0;  // of the charts, those made by a mean value map
 };
 
 // The surface (`surface`'s boundary facets and markers, checked as check_closed_surface does:
