@@ -3,7 +3,7 @@
 
 Run it from anywhere (Python 3, standard library only):
 
-    python3 cases/make_geometries.py           # rewrites the five files below, then checks them
+    python3 cases/make_geometries.py           # rewrites the seven files below, then checks them
     python3 cases/make_geometries.py --check   # only checks the files as they are
 
 It writes
@@ -15,6 +15,10 @@ It writes
                                                 about the line x = y = 0.5, 0.08
     cases/geo-wing/geometry.json                a box minus a tapered, swept wing of bicubic
                                                 B-spline surfaces; 0.4, sources 0.06 at the wing
+    cases/geo-cone/geometry.json                a solid frustum of a cone about z: radius 0.6 at
+                                                z = 0, 0.3 at z = 0.8 (apex z = 1.6), 0.06
+    cases/geo-torus/geometry.json               the solid torus about z, radii 1 and 0.35, four
+                                                quadrant patches of one torus surface, 0.1
 
 Box faces are named by axis and side: x0 is the face x = lo, x1 x = hi (markers 1 x0, 2 x1,
 3 y0, 4 y1, 5 z0, 6 z1); a box edge is named by its direction and the sides of the other two
@@ -40,6 +44,16 @@ curves on the B-spline surfaces are `bspline` curves (a type this script assumes
 `control_points` and optional `knots`, default clamped uniform cubic), each a boundary row or
 column of both surfaces' control nets.
 
+The cone and the torus (the parameterizations of remesh/src/geometry3d.cpp): a `cone` is the
+points apex + v (cos(a) axis + sin(a) radial(u)), u the angle about the axis, v >= 0 the
+distance from the apex along the generator, a = half_angle; a `torus` is centre +
+(R + r cos(phi)) radial(theta) + r sin(phi) axis, u = R theta, v = r phi. The frustum's cone
+has its apex above the top disc and axis -z, so the solid (and every patch) keeps away from
+the apex. The torus is cut at theta = 0 and pi (the tube circles, each two arcs: the upper
+half phi in [0, pi] and the lower half, meeting at the equator z = 0) and at phi = 0 and pi
+(the outer and inner equators, each two arcs meeting at theta = 0 and pi): four patches, the
+quadrants of the (theta, phi) torus, each bounded by four arcs.
+
 Checks, run after every write (exit 1 if one fails):
  1. every curve bounds exactly two patches, once forwards and once backwards;
  2. every loop closes exactly (the end points of the curves' definitions), and curve ends
@@ -47,7 +61,9 @@ Checks, run after every write (exit 1 if one fails):
  3. orientation: each loop sampled into a polygon (lines, arcs, B-spline curves by de Boor);
     its Newell normal against the inward normal of the patch at a point of it (the surface's
     normal, signed by a geometric rule of the case: towards the box's centre, towards or away
-    from an axis, away from the wing); holes the opposite way; a periodic patch must not wrap;
+    from an axis, away from the wing, towards the torus's tube centre circle); holes the
+    opposite way; a periodic patch must not wrap (a torus patch in neither angle), nor reach
+    a cone's apex;
  4. every curve lies on the surfaces of the patches it bounds (sampled, distance < 1e-9); a
     curve on a B-spline surface must be one of its boundary rows or columns, control points
     and knots identical, and the surface evaluated there matches the curve.
@@ -391,6 +407,96 @@ def make_cube_cylinder_hole():
     return geometry(0.08, surfaces, curves, patches), hints
 
 
+CONE = {"bottom_radius": 0.6, "top_radius": 0.3, "height": 0.8}
+
+
+def make_cone():
+    r0, r1, top = CONE["bottom_radius"], CONE["top_radius"], CONE["height"]
+    apex_z = top * r0 / (r0 - r1)  # 1.6: above the top disc, outside the solid
+    half_angle = math.degrees(math.atan(r0 / apex_z))
+    surfaces = [
+        {"name": "bottom", "type": "plane", "origin": [0, 0, 0], "normal": [0, 0, 1]},
+        {"name": "top", "type": "plane", "origin": [0, 0, top], "normal": [0, 0, -1]},
+        # Opening downwards from the apex: apex + v (cos(a) (-z) + sin(a) radial).
+        {"name": "side", "type": "cone", "apex": [0, 0, num(apex_z)], "axis": [0, 0, -1],
+         "half_angle": half_angle},
+    ]
+    curves = [
+        {"name": "seam0", "type": "line", "points": [[r0, 0, 0], [r1, 0, top]]},
+        {"name": "seam1", "type": "line", "points": [[-r0, 0, 0], [-r1, 0, top]]},
+    ]
+    for z, r, level in ((0, r0, "bottom"), (top, r1, "top")):
+        # 0: angle 0 -> pi (y > 0), 1: pi -> 2 pi (y < 0), counter-clockwise about +z.
+        curves.append({"name": level + "0", "type": "arc", "centre": [0, 0, z],
+                       "normal": [0, 0, 1], "from": [r, 0, z], "to": [-r, 0, z]})
+        curves.append({"name": level + "1", "type": "arc", "centre": [0, 0, z],
+                       "normal": [0, 0, 1], "from": [-r, 0, z], "to": [r, 0, z]})
+    patches = [
+        {"name": "bottom", "surface": "bottom", "marker": 1, "loops": [["bottom0", "bottom1"]]},
+        {"name": "top", "surface": "top", "marker": 2, "loops": [["-top0", "-top1"]]},
+        {"name": "side0", "surface": "side", "marker": 3,
+         "loops": [["-bottom0", "seam0", "top0", "-seam1"]]},
+        {"name": "side1", "surface": "side", "marker": 4,
+         "loops": [["-bottom1", "seam1", "top1", "-seam0"]]},
+    ]
+    towards_centre = lambda x: sub((0, 0, top / 2), x)
+    towards_axis = lambda x: (-x[0], -x[1], 0)
+    hints = {"bottom": towards_centre, "top": towards_centre,
+             "side0": towards_axis, "side1": towards_axis}
+    info = "cone: apex (0, 0, %g), half angle atan(%g / %g) = %.12g degrees" % (
+        apex_z, r0, apex_z, half_angle)
+    return geometry(0.06, surfaces, curves, patches), hints, info
+
+
+TORUS = {"major_radius": 1, "minor_radius": 0.35}
+
+
+def make_torus():
+    big, small = TORUS["major_radius"], TORUS["minor_radius"]
+    outer, inner = num(big + small), num(big - small)  # 1.35, 0.65
+    surfaces = [{"name": "torus", "type": "torus", "centre": [0, 0, 0], "axis": [0, 0, 1],
+                 "major_radius": big, "minor_radius": small}]
+    curves = []
+    # The equators (phi = 0 outer, phi = pi inner), counter-clockwise about +z: 0 from
+    # theta = 0 to pi (y > 0), 1 from pi to 2 pi (y < 0).
+    for name, r in (("outer", outer), ("inner", inner)):
+        curves.append({"name": name + "0", "type": "arc", "centre": [0, 0, 0],
+                       "normal": [0, 0, 1], "from": [r, 0, 0], "to": [-r, 0, 0]})
+        curves.append({"name": name + "1", "type": "arc", "centre": [0, 0, 0],
+                       "normal": [0, 0, 1], "from": [-r, 0, 0], "to": [r, 0, 0]})
+    # The tube circles at theta = 0 (x > 0) and pi (x < 0), in the plane y = 0, counter-
+    # clockwise in phi (about -t, t the direction of increasing theta: (0, -1, 0) at theta = 0,
+    # (0, 1, 0) at pi): upper from the outer equator over the top (phi 0 -> pi) to the inner,
+    # lower from the inner under the bottom (phi pi -> 2 pi) back to the outer.
+    for k, side in ((0, 1), (1, -1)):
+        centre = [num(side * big), 0, 0]
+        normal = [0, -side, 0]
+        o, i = [num(side * outer), 0, 0], [num(side * inner), 0, 0]
+        curves.append({"name": "tube%d_upper" % k, "type": "arc", "centre": centre,
+                       "normal": normal, "from": o, "to": i})
+        curves.append({"name": "tube%d_lower" % k, "type": "arc", "centre": centre,
+                       "normal": normal, "from": i, "to": o})
+    # (theta, phi) = (u / R, v / r) with r_theta x r_phi the outward normal: counter-clockwise
+    # about the inward normal is clockwise in (theta, phi).
+    patches = [
+        {"name": "upper0", "surface": "torus", "marker": 1,  # theta 0..pi, phi 0..pi
+         "loops": [["tube0_upper", "inner0", "-tube1_upper", "-outer0"]]},
+        {"name": "upper1", "surface": "torus", "marker": 2,  # theta pi..2 pi, phi 0..pi
+         "loops": [["tube1_upper", "inner1", "-tube0_upper", "-outer1"]]},
+        {"name": "lower0", "surface": "torus", "marker": 3,  # theta 0..pi, phi pi..2 pi
+         "loops": [["tube0_lower", "outer0", "-tube1_lower", "-inner0"]]},
+        {"name": "lower1", "surface": "torus", "marker": 4,  # theta pi..2 pi, phi pi..2 pi
+         "loops": [["tube1_lower", "outer1", "-tube0_lower", "-inner1"]]},
+    ]
+
+    def towards_tube_centre(x):
+        rho = math.hypot(x[0], x[1])
+        return sub((big * x[0] / rho, big * x[1] / rho, 0), x)
+
+    hints = {p["name"]: towards_tube_centre for p in patches}
+    return geometry(0.1, surfaces, curves, patches), hints
+
+
 def naca_half_thickness(s, t=0.12):
     """NACA 00xx half-thickness at x = s^2 (closed trailing edge)."""
     return 5 * t * (0.2969 * s - 0.1260 * s ** 2 - 0.3516 * s ** 4 + 0.2843 * s ** 6
@@ -522,6 +628,23 @@ def distance_to_surface(s, x):
         return abs(norm(sub(d, mul(dot(d, a), a))) - s["radius"])
     if t == "sphere":
         return abs(norm(sub(x, tuple(s["centre"]))) - s["radius"])
+    if t == "cone":
+        # The distance to the nappe apex + v g, v >= 0 (g at half_angle to the axis): in the
+        # plane of the axis and x, |rho cos(a) - h sin(a)| where the foot is on the nappe.
+        d = sub(x, tuple(s["apex"]))
+        a = unit(tuple(s["axis"]))
+        h = dot(d, a)
+        rho = norm(sub(d, mul(h, a)))
+        ca, sa = math.cos(math.radians(s["half_angle"])), math.sin(math.radians(s["half_angle"]))
+        if h * ca + rho * sa < 0:
+            return norm(d)
+        return abs(rho * ca - h * sa)
+    if t == "torus":
+        d = sub(x, tuple(s["centre"]))
+        a = unit(tuple(s["axis"]))
+        h = dot(d, a)
+        rho = norm(sub(d, mul(h, a)))
+        return abs(math.hypot(rho - s["major_radius"], h) - s["minor_radius"])
     raise CheckError("no distance to a %s surface" % t)
 
 
@@ -580,6 +703,38 @@ def probe(s, poly):
         h = sum(dot(d, a) for d in ds) / m
         radial = add(mul(math.cos(phi), e1), mul(math.sin(phi), e2))
         return add(c, add(mul(r, radial), mul(h, a))), radial
+    if t == "cone":
+        e1, e2, a = surface_frame(s)
+        c = tuple(s["apex"])
+        ca, sa = math.cos(math.radians(s["half_angle"])), math.sin(math.radians(s["half_angle"]))
+        ds = [sub(p, c) for p in poly]
+        angles = unwrap([math.atan2(dot(d, e2), dot(d, e1)) for d in ds + ds[:1]])
+        winding = angles.pop() - angles[0]
+        require(abs(winding) < 1e-6, "the loop winds %.3f about the axis: the patch wraps (or "
+                "holds the apex)" % winding)
+        # v: the distance from the apex along the generator (geometry3d.cpp's parameters()).
+        vs = [dot(d, a) * ca + norm(sub(d, mul(dot(d, a), a))) * sa for d in ds]
+        require(min(vs) > 1e-6, "the loop reaches the cone's apex (v = %.3g)" % min(vs))
+        phi = sum(angles) / m
+        v = sum(vs) / m
+        radial = add(mul(math.cos(phi), e1), mul(math.sin(phi), e2))
+        generator = add(mul(ca, a), mul(sa, radial))
+        return add(c, mul(v, generator)), sub(mul(ca, radial), mul(sa, a))
+    if t == "torus":
+        e1, e2, a = surface_frame(s)
+        c, big, small = tuple(s["centre"]), s["major_radius"], s["minor_radius"]
+        ds = [sub(p, c) for p in poly]
+        thetas = unwrap([math.atan2(dot(d, e2), dot(d, e1)) for d in ds + ds[:1]])
+        phis = unwrap([math.atan2(dot(d, a), math.hypot(dot(d, e1), dot(d, e2)) - big)
+                       for d in ds + ds[:1]])
+        for what, angles in (("the axis", thetas), ("the tube", phis)):
+            winding = angles.pop() - angles[0]
+            require(abs(winding) < 1e-6, "the loop winds %.3f about %s: the patch wraps"
+                    % (winding, what))
+        theta, phi = sum(thetas) / m, sum(phis) / m
+        radial = add(mul(math.cos(theta), e1), mul(math.sin(theta), e2))
+        outward = add(mul(math.cos(phi), radial), mul(math.sin(phi), a))
+        return add(c, add(mul(big, radial), mul(small, outward))), outward
     if t == "sphere":
         e1, e2, a = surface_frame(s)
         c, r = tuple(s["centre"]), s["radius"]
@@ -742,6 +897,8 @@ CASES = [
     ("geo-sphere", make_sphere),
     ("geo-cube-cylinder-hole", make_cube_cylinder_hole),
     ("geo-wing", make_wing),
+    ("geo-cone", make_cone),
+    ("geo-torus", make_torus),
 ]
 
 

@@ -33,8 +33,9 @@ constexpr double kMinAngleFloor = 20;
 const std::set<std::string> kStretched = {"fig17-9-background"};
 
 const std::vector<std::string> kExpected3d = {"ball", "cube", "cube-cavity", "wing-box"};
-const std::vector<std::string> kExpectedGeometry = {"geo-cube", "geo-cube-cylinder-hole",
-                                                    "geo-cylinder", "geo-sphere", "geo-wing"};
+const std::vector<std::string> kExpectedGeometry = {
+    "geo-cone",  "geo-cube", "geo-cube-cylinder-hole", "geo-cylinder", "geo-sphere",
+    "geo-torus", "geo-wing"};
 
 // The folders of cases/ that hold `file`.
 std::vector<std::string> case_names(const char* file = "domain.json") {
