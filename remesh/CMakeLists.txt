@@ -6,3 +6,8 @@ aftmesh_add_module(remesh
     src/geometry3d.cpp src/surface_mesh.cpp src/discrete_surface.cpp
   PUBLIC_DEPS aftmesh::metric aftmesh::core
   PRIVATE_DEPS OpenMeshCore)
+# OpenMesh's Property.hh (push_back of a default-constructed VectorT) trips GCC 12's
+# -Wmaybe-uninitialized under the sanitizers' optimization, inside libstdc++ where SYSTEM
+# include directories do not reach (../shared/FACTS.md): off for the one file that uses it.
+set_source_files_properties(src/discrete_surface.cpp PROPERTIES COMPILE_OPTIONS
+  -Wno-maybe-uninitialized)
