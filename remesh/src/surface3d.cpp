@@ -1,4 +1,5 @@
 #include <aftmesh/core/adt.hpp>
+#include <aftmesh/core/bucket_grid.hpp>
 #include <aftmesh/core/error.hpp>
 #include <aftmesh/core/predicates.hpp>
 #include <aftmesh/core/validation.hpp>
@@ -180,13 +181,12 @@ ClosedSurface check_closed_surface(const SimplexMesh<3>& s, const std::string& f
 
   // Crossings, exactly (core/predicates.hpp): faces that share an edge must not fold onto
   // each other, faces that share a vertex must not cross, and other faces must not meet at
-  // all. The ADT of 17.4.4 finds the faces whose boxes overlap.
+  // all. A grid, or the ADT of 17.4.4, finds the faces whose boxes overlap.
   {
     std::array<double, 3> lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
     for (Id v = 0; v < nv; ++v)
       for (int k = 0; k < 3; ++k)
         lo[k] = std::min(lo[k], point(v)[k]), hi[k] = std::max(hi[k], point(v)[k]);
-    BoxTree<3> tree(lo, hi);
     const auto box = [&](Id f, std::array<double, 3>& bmin, std::array<double, 3>& bmax) {
       for (int k = 0; k < 3; ++k) {
         bmin[k] = std::min(
@@ -195,44 +195,66 @@ ClosedSurface check_closed_surface(const SimplexMesh<3>& s, const std::string& f
             {point(out.faces[f][0])[k], point(out.faces[f][1])[k], point(out.faces[f][2])[k]});
       }
     };
+    // Most surfaces' faces are of one size, and a uniform grid of cells about twice their size
+    // finds the overlapping boxes faster than the ADT (a sphere remeshed from 3.1e5 to 5.8e5
+    // triangles, both surfaces checked: 10.5 s -> 5.6 s in all); strongly graded ones keep the
+    // ADT, as the 3D generator's front does (a face many cells wide would sit in all of them).
+    double smallest = INFINITY, largest = 0, total = 0;
     for (Id f = 0; f < nf; ++f) {
       std::array<double, 3> bmin, bmax;
       box(f, bmin, bmax);
-      const Face& t = out.faces[f];
-      const std::array<const double*, 3> tp = {point(t[0]), point(t[1]), point(t[2])};
-      tree.overlapping(bmin, bmax, [&](Id g) {
-        const Face& u = out.faces[g];
-        int shared = 0;
-        for (Id a : t)
-          for (Id b : u) shared += a == b;
-        const std::array<const double*, 3> up = {point(u[0]), point(u[1]), point(u[2])};
-        const predicates::Contact c = predicates::triangle_triangle_3d(tp, up);
-        const auto pair = [&] {
-          return "faces " + std::to_string(g) + " and " + std::to_string(f);
-        };
-        if (c == predicates::Contact::crossing)
-          throw InputError(file, pair(),
-                           std::string(shared == 2 ? "they fold onto each other"
-                                                   : "self-intersection: they cross") +
-                               " near " + where(tp[0]));
-        if (c != predicates::Contact::touching || shared == 2) return;
-        // Touching is allowed at the one shared vertex only: any contact beyond it reaches the
-        // edge opposite that vertex in one of the two faces.
-        bool beyond = shared == 0;
-        for (int side = 0; side < 2 && !beyond; ++side) {
-          const Face& x = side == 0 ? t : u;
-          const Face& y = side == 0 ? u : t;
-          const std::array<const double*, 3>& yp = side == 0 ? up : tp;
-          for (int k = 0; k < 3; ++k)
-            if (std::find(y.begin(), y.end(), x[k]) != y.end())
-              beyond =
-                  predicates::segment_triangle_3d(point(x[(k + 1) % 3]), point(x[(k + 2) % 3]),
-                                                  yp[0], yp[1], yp[2]) != predicates::Contact::none;
-        }
-        if (beyond)
-          throw InputError(file, pair(), "self-intersection: they touch near " + where(tp[0]));
-      });
-      tree.insert(f, bmin, bmax);
+      const double extent = std::max({bmax[0] - bmin[0], bmax[1] - bmin[1], bmax[2] - bmin[2]});
+      smallest = std::min(smallest, extent);
+      largest = std::max(largest, extent);
+      total += extent;
+    }
+    const auto check_pairs = [&](auto& tree) {
+      for (Id f = 0; f < nf; ++f) {
+        std::array<double, 3> bmin, bmax;
+        box(f, bmin, bmax);
+        const Face& t = out.faces[f];
+        const std::array<const double*, 3> tp = {point(t[0]), point(t[1]), point(t[2])};
+        tree.overlapping(bmin, bmax, [&](Id g) {
+          const Face& u = out.faces[g];
+          int shared = 0;
+          for (Id a : t)
+            for (Id b : u) shared += a == b;
+          const std::array<const double*, 3> up = {point(u[0]), point(u[1]), point(u[2])};
+          const predicates::Contact c = predicates::triangle_triangle_3d(tp, up);
+          const auto pair = [&] {
+            return "faces " + std::to_string(g) + " and " + std::to_string(f);
+          };
+          if (c == predicates::Contact::crossing)
+            throw InputError(file, pair(),
+                             std::string(shared == 2 ? "they fold onto each other"
+                                                     : "self-intersection: they cross") +
+                                 " near " + where(tp[0]));
+          if (c != predicates::Contact::touching || shared == 2) return;
+          // Touching is allowed at the one shared vertex only: any contact beyond it reaches the
+          // edge opposite that vertex in one of the two faces.
+          bool beyond = shared == 0;
+          for (int side = 0; side < 2 && !beyond; ++side) {
+            const Face& x = side == 0 ? t : u;
+            const Face& y = side == 0 ? u : t;
+            const std::array<const double*, 3>& yp = side == 0 ? up : tp;
+            for (int k = 0; k < 3; ++k)
+              if (std::find(y.begin(), y.end(), x[k]) != y.end())
+                beyond = predicates::segment_triangle_3d(point(x[(k + 1) % 3]),
+                                                         point(x[(k + 2) % 3]), yp[0], yp[1],
+                                                         yp[2]) != predicates::Contact::none;
+          }
+          if (beyond)
+            throw InputError(file, pair(), "self-intersection: they touch near " + where(tp[0]));
+        });
+        tree.insert(f, bmin, bmax);
+      }
+    };
+    if (nf > 0 && largest <= 32 * smallest) {
+      BucketGrid<3> grid(lo, hi, total / double(nf));
+      check_pairs(grid);
+    } else {
+      BoxTree<3> tree(lo, hi);
+      check_pairs(tree);
     }
   }
 
