@@ -27,6 +27,18 @@ namespace aftmesh::cli {
 
 namespace {
 
+// --surface-only: the surface triangulation written as it is.
+int write_surface(const Mesh3& triangles, const MeshSurfaceOptions& o, StageTimes& times) {
+  {
+    Progress progress("writing " + o.output);
+    write_mesh(o.output, triangles);
+  }
+  times.lap("writing");
+  std::printf("%s: the surface -> %s\n", o.surface.c_str(), o.output.c_str());
+  if (o.timings) times.print(triangles.num_facets(), "triangle");
+  return 0;
+}
+
 // The tetrahedra inside a checked surface (17.3.14), improved, checked and written.
 int fill_volume(const ClosedSurface& surface, const SizeField<3>& field,
                 const MeshSurfaceOptions& o, StageTimes& times) {
@@ -118,16 +130,7 @@ int remesh_and_fill(const MeshSurfaceOptions& o) {
       o.surface.c_str(), stats.patches, stats.feature_edges, o.feature_angle, stats.charts,
       stats.harmonic_charts, triangles.num_verts(), triangles.num_facets(), 100 * quality.in_band,
       quality.edges, quality.min_angle);
-  if (o.surface_only) {
-    {
-      Progress progress("writing " + o.output);
-      write_mesh(o.output, triangles);
-    }
-    times.lap("writing");
-    std::printf("%s: the surface -> %s\n", o.surface.c_str(), o.output.c_str());
-    if (o.timings) times.print(triangles.num_facets(), "triangle");
-    return 0;
-  }
+  if (o.surface_only) return write_surface(triangles, o, times);
   return fill_volume(surface, *field, o, times);
 }
 
@@ -242,16 +245,7 @@ int mesh_geometry(const MeshSurfaceOptions& o) {
       "metric length in [1/sqrt2, sqrt2], smallest angle %.1f degrees\n",
       o.surface.c_str(), geometry.patches.size(), triangles.num_verts(), triangles.num_facets(),
       100 * quality.in_band, quality.edges, quality.min_angle);
-  if (o.surface_only) {
-    {
-      Progress progress("writing " + o.output);
-      write_mesh(o.output, triangles);
-    }
-    times.lap("writing");
-    std::printf("%s: the surface -> %s\n", o.surface.c_str(), o.output.c_str());
-    if (o.timings) times.print(triangles.num_facets(), "triangle");
-    return 0;
-  }
+  if (o.surface_only) return write_surface(triangles, o, times);
   return fill_volume(surface, *field, o, times);
 }
 

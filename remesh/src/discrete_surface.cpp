@@ -399,19 +399,27 @@ Mesh3 remesh_surface(const Mesh3& surface, const SizeField<3>& field, const std:
   const double chart_cos = std::cos(options.chart_angle * degree);
   std::vector<int> chart(nf, -1), patch(nf, -1);
   int patches = 0, charts = 0;
-  for (std::size_t seed = 0; seed < nf; ++seed) {
-    if (patch[seed] >= 0) continue;
-    std::deque<Id> queue{Id(seed)};
-    patch[seed] = patches;
+  // From `seed`, breadth first across non-feature edges, the faces `take` accepts (and marks).
+  auto flood = [&](Id seed, auto&& take) {
+    std::deque<Id> queue{seed};
     while (!queue.empty()) {
       const Id f = queue.front();
       queue.pop_front();
       for (const auto h : om.fh_range(om.face_handle(int(f)))) {
         if (feature[om.edge_handle(h).idx()]) continue;
         const Id g = face_of(om.opposite_halfedge_handle(h));
-        if (patch[g] < 0) patch[g] = patches, queue.push_back(g);
+        if (take(g)) queue.push_back(g);
       }
     }
+  };
+  for (std::size_t seed = 0; seed < nf; ++seed) {
+    if (patch[seed] >= 0) continue;
+    patch[seed] = patches;
+    flood(Id(seed), [&](Id g) {
+      if (patch[g] >= 0) return false;
+      patch[g] = patches;
+      return true;
+    });
     ++patches;
   }
   // Each patch one chart when it can be: planar when its normals are all within the chart
@@ -456,23 +464,15 @@ Mesh3 remesh_surface(const Mesh3& surface, const SizeField<3>& field, const std:
     for (Id seed : faces) {
       if (chart[seed] >= 0) continue;
       const Vector<3> ns = old.normal[seed];
-      std::deque<Id> queue{seed};
       chart[seed] = charts;
       chart_faces.push_back({seed});
       harmonic.emplace_back();
-      while (!queue.empty()) {
-        const Id f = queue.front();
-        queue.pop_front();
-        for (const auto h : om.fh_range(om.face_handle(int(f)))) {
-          if (feature[om.edge_handle(h).idx()]) continue;
-          const Id g = face_of(om.opposite_halfedge_handle(h));
-          if (chart[g] < 0 && old.normal[g].dot(ns) >= chart_cos) {
-            chart[g] = charts;
-            chart_faces.back().push_back(g);
-            queue.push_back(g);
-          }
-        }
-      }
+      flood(seed, [&](Id g) {
+        if (chart[g] >= 0 || old.normal[g].dot(ns) < chart_cos) return false;
+        chart[g] = charts;
+        chart_faces.back().push_back(g);
+        return true;
+      });
       ++charts;
     }
   }

@@ -13,18 +13,15 @@
 #include <numbers>
 #include <sstream>
 
+#include "patch_mesher.hpp"
+
 namespace aftmesh {
 namespace {
 
 using nlohmann::json;
 constexpr double pi = std::numbers::pi;
 
-std::string where(const Vector<3>& p) {
-  std::ostringstream s;
-  s.precision(6);
-  s << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
-  return s.str();
-}
+using detail::where;
 
 std::string number(double x) {
   std::ostringstream s;

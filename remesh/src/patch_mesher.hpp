@@ -5,10 +5,19 @@
 // parameter plane under the pulled-back metric, then mapped onto its surface.
 #include <aftmesh/remesh/geometry3d.hpp>
 
+#include <sstream>
 #include <string>
 #include <vector>
 
 namespace aftmesh::detail {
+
+// A point for messages: "(x, y, z)", 6 significant digits.
+inline std::string where(const Vector<3>& p) {
+  std::ostringstream s;
+  s.precision(6);
+  s << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return s.str();
+}
 
 // A patch's map between its parameter plane and space.
 class PatchMap {

@@ -17,12 +17,7 @@
 namespace aftmesh {
 namespace {
 
-std::string where(const Vector<3>& p) {
-  std::ostringstream s;
-  s.precision(6);
-  s << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
-  return s.str();
-}
+using detail::where;
 
 // The 2D mesh parameters of a patch (17.3.13, Chapter 19 of the Handbook): the 3D metric M at
 // r(u, v) pulled back through r, M2 = J^T M J with J = [r_u r_v] (the first fundamental form
