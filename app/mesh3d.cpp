@@ -111,17 +111,16 @@ int remesh_and_fill(const MeshSurfaceOptions& o) {
                  : size_field_from_json<3>(read_json_file(o.control), o.control);
   times.lap("reading");
   Mesh3 triangles;
+  ClosedSurface surface;  // checked by remesh_surface
   DiscreteSurfaceStats stats;
   {
     Progress progress("remeshing the surface");
     DiscreteSurfaceOptions options;
     options.feature_angle = o.feature_angle;
     options.limits.max_triangles = o.max_elements;
-    triangles = remesh_surface(input, *field, o.surface, options, &stats);
+    triangles = remesh_surface(input, *field, o.surface, options, &stats, &surface);
   }
   times.lap("surface remeshed in its charts (17.3.13)");
-  SurfaceCheckReport report;
-  const ClosedSurface surface = check_closed_surface(triangles, o.surface, &report);
   const SurfaceQuality quality = surface_quality(triangles, *field);
   std::printf(
       "%s: %zu patches (%zu feature edges at %g degrees), %zu charts (%zu harmonic); %u "

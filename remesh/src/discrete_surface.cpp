@@ -318,7 +318,8 @@ bool mean_value_map(const OMesh& om, const OldSurface& old, const std::vector<Id
 }  // namespace
 
 Mesh3 remesh_surface(const Mesh3& surface, const SizeField<3>& field, const std::string& file,
-                     const DiscreteSurfaceOptions& options, DiscreteSurfaceStats* stats) {
+                     const DiscreteSurfaceOptions& options, DiscreteSurfaceStats* stats,
+                     ClosedSurface* checked) {
   const ClosedSurface cs = check_closed_surface(surface, file);
   const std::size_t nf = cs.faces.size();
   OldSurface old;
@@ -645,7 +646,7 @@ Mesh3 remesh_surface(const Mesh3& surface, const SizeField<3>& field, const std:
   // The new triangles follow the old surface, but where it is thinner than the spacing asked
   // for (a wing's trailing edge at a coarse size) the two sides' new triangles can cross.
   try {
-    detail::check_result(out, file, nullptr);
+    detail::check_result(out, file, checked);
   } catch (const InputError& e) {
     throw WorkError(file + ": the remeshed surface is no closed surface (its new " + e.place() +
                     ": " + e.what() + "): is the spacing too coarse for a thin part of it?");

@@ -45,9 +45,10 @@ struct DiscreteSurfaceStats {
 // The surface (`surface`'s boundary facets and markers, checked as check_closed_surface does:
 // closed, manifold, no crossings; `file` names it in errors) remeshed to `field`: a closed
 // surface with the domain on the same side, each new triangle marked as the old patch it
-// lies on. Throws InputError for a bad surface, WorkError when a chart cannot be meshed.
+// lies on; `closed`, when given, receives the new surface as check_closed_surface checked it.
+// Throws InputError for a bad surface, WorkError when a chart cannot be meshed.
 Mesh3 remesh_surface(const Mesh3& surface, const SizeField<3>& field, const std::string& file,
                      const DiscreteSurfaceOptions& options = {},
-                     DiscreteSurfaceStats* stats = nullptr);
+                     DiscreteSurfaceStats* stats = nullptr, ClosedSurface* closed = nullptr);
 
 }  // namespace aftmesh
