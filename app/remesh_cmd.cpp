@@ -5,6 +5,7 @@
 #include <aftmesh/remesh/remesh.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -40,15 +41,30 @@ void print_conformity(const char* against, const MetricConformity& c) {
       c.mean_quality, c.min_quality, c.below_half);
 }
 
-void print_report(const RemeshReport& r) {
-  std::printf("  old: %zu vertices, %zu triangles\n", r.old_vertices, r.old_cells);
-  std::printf("  new: %zu vertices, %zu triangles, %zu boundary sides (%zu fixed points)\n",
-              r.new_vertices, r.new_cells, r.boundary_sides, r.fixed_points);
-  if (std::abs(r.new_area - r.old_area) > 1e-12 * std::abs(r.old_area))
+void print_report(const RemeshReport& r, int dim) {
+  const char* cells = dim == 2 ? "triangles" : "tetrahedra";
+  std::printf("  old: %zu vertices, %zu %s\n", r.old_vertices, r.old_cells, cells);
+  if (dim == 2) {
+    std::printf("  new: %zu vertices, %zu triangles, %zu boundary sides (%zu fixed points)\n",
+                r.new_vertices, r.new_cells, r.boundary_sides, r.fixed_points);
+    if (std::abs(r.new_area - r.old_area) > 1e-12 * std::abs(r.old_area))
+      std::printf(
+          "  area: %.12g, old %.12g (%+.3g%%: the new boundary cuts across old nodes where "
+          "it turns by less than the corner angle)\n",
+          r.new_area, r.old_area, 100 * (r.new_area - r.old_area) / r.old_area);
+  } else {
     std::printf(
-        "  area: %.12g, old %.12g (%+.3g%%: the new boundary cuts across old nodes where "
-        "it turns by less than the corner angle)\n",
-        r.new_area, r.old_area, 100 * (r.new_area - r.old_area) / r.old_area);
+        "  new: %zu vertices, %zu tetrahedra, %zu boundary faces (%zu patches, %zu charts, %zu "
+        "curves); surface: %.1f%% of edges of metric length in [1/sqrt2, sqrt2], smallest "
+        "angle %.1f degrees\n",
+        r.new_vertices, r.new_cells, r.boundary_sides, r.patches, r.charts, r.fixed_points,
+        100 * r.surface_in_range, r.surface_min_angle);
+    if (std::abs(r.new_area - r.old_area) > 1e-12 * std::abs(r.old_area))
+      std::printf(
+          "  volume: %.12g, old %.12g (%+.3g%%: the new surface follows the curved surface "
+          "the old one approximates)\n",
+          r.new_area, r.old_area, 100 * (r.new_area - r.old_area) / r.old_area);
+  }
   std::printf(
       "  time (s): metric %.3f, background mesh %.3f, boundary %.3f, advancing front %.3f, "
       "improvement %.3f, transfer %.3f, conformity %.3f\n",
@@ -134,55 +150,67 @@ bool same_vertices(const SimplexMesh<Dim>& a, const SimplexMesh<Dim>& b) {
   return a.coords == b.coords;
 }
 
-int run_remesh(const RemeshCommandOptions& o, Mesh2 mesh) {
+template <int Dim>
+std::shared_ptr<const SizeField<Dim>> analytic_metric(const std::string& name, double scale) {
+  if constexpr (Dim == 2)
+    return analytic_metric_2d(name, scale);
+  else
+    return analytic_metric_3d(name, scale);
+}
+
+template <int Dim>
+int run_remesh(const RemeshCommandOptions& o, SimplexMesh<Dim> mesh) {
+  const char* cells = Dim == 2 ? "triangles" : "tetrahedra";
   RemeshOptions r;
   r.corner_angle = o.corner_angle;
   r.spline_boundary = o.spline;
   r.transfer = transfer_mode(o.transfer);
   r.limits.max_triangles = o.max_elements;
-  std::printf("%s: %u vertices, %u triangles\n", o.solution.c_str(), unsigned(mesh.num_verts()),
-              unsigned(mesh.num_cells()));
-  RemeshResult<2> result;
+  std::printf("%s: %u vertices, %u %s\n", o.solution.c_str(), unsigned(mesh.num_verts()),
+              unsigned(mesh.num_cells()), cells);
+  RemeshResult<Dim> result;
   nlohmann::json passes = nlohmann::json::array();
-  std::shared_ptr<const SizeField<2>> analytic;
-  if (!o.analytic.empty()) analytic = analytic_metric_2d(o.analytic, o.analytic_scale);
+  std::shared_ptr<const SizeField<Dim>> analytic;
+  if (!o.analytic.empty()) analytic = analytic_metric<Dim>(o.analytic, o.analytic_scale);
   for (int pass = 0; pass < o.passes; ++pass) {
     Progress progress(o.passes > 1 ? "remeshing, pass " + std::to_string(pass + 1) : "remeshing");
     if (analytic) {
       // As users do: the analytic metric sampled at the vertices of the mesh in hand, which is
       // then the background mesh.
-      std::vector<Matrix<2>> metric(mesh.num_verts());
+      std::vector<Matrix<Dim>> metric(mesh.num_verts());
       for (Id v = 0; v < mesh.num_verts(); ++v) {
-        const Matrix<2> t = analytic->transformation(mesh.point(v));
+        const Matrix<Dim> t = analytic->transformation(mesh.point(v));
         metric[v] = t.transpose() * t;
       }
-      result = remesh<2>(mesh, metric, r, o.solution);
+      result = remesh<Dim>(mesh, metric, r, o.solution);
     } else if (!o.metric_file.empty()) {
       AnyMesh read = read_mesh(o.metric_file);
-      auto* m = std::get_if<Mesh2>(&read);
-      if (!m) throw InputError(o.metric_file, "", "a 3D metric for a 2D mesh");
-      std::vector<Matrix<2>> metric = metric_of(*m, o.metric_file);
+      auto* m = std::get_if<SimplexMesh<Dim>>(&read);
+      if (!m)
+        throw InputError(o.metric_file, "",
+                         Dim == 2 ? "a 3D metric for a 2D mesh" : "a 2D metric for a 3D mesh");
+      std::vector<Matrix<Dim>> metric = metric_of(*m, o.metric_file);
       bound_file_metric(metric, o.metric, *m, o.metric_file);
       if (same_vertices(*m, mesh)) {
-        result = remesh<2>(mesh, metric, r, o.solution);
+        result = remesh<Dim>(mesh, metric, r, o.solution);
       } else {
         // A metric on another mesh: that mesh is the background mesh; the fields still come
         // through the solution's own mesh.
-        auto background =
-            std::make_shared<const BackgroundMesh<2>>(background_of<2>(*m, metric, o.metric_file));
-        const BackgroundSizeField<2> field(background, r.interpolation);
-        result = remesh<2>(mesh, field, r, o.solution);
+        auto background = std::make_shared<const BackgroundMesh<Dim>>(
+            background_of<Dim>(*m, metric, o.metric_file));
+        const BackgroundSizeField<Dim> field(background, r.interpolation);
+        result = remesh<Dim>(mesh, field, r, o.solution);
       }
     } else {
       const SolutionMetricOptions s = solution_metric_options(o.metric, mesh);
       SolutionMetricReport metric_report;
-      result = adapt_to_solution<2>(mesh, s, r, o.solution, &metric_report);
-      print_metric_report(o.metric, s, metric_report, o.solution, 2);
+      result = adapt_to_solution<Dim>(mesh, s, r, o.solution, &metric_report);
+      print_metric_report(o.metric, s, metric_report, o.solution, Dim);
     }
     for (const std::string& w : result.report.warnings)
       std::fprintf(stderr, "aftmesh: warning: %s: %s\n", o.solution.c_str(), w.c_str());
     if (o.passes > 1) std::printf("pass %d:\n", pass + 1);
-    print_report(result.report);
+    print_report(result.report, Dim);
     nlohmann::json j = to_json(result.report);
     if (analytic) {
       const MetricConformity exact = metric_conformity(result.mesh, *analytic);
@@ -192,7 +220,7 @@ int run_remesh(const RemeshCommandOptions& o, Mesh2 mesh) {
     passes.push_back(std::move(j));
     if (pass + 1 < o.passes) mesh = result.mesh;
   }
-  const std::size_t vertices = result.mesh.num_verts(), cells = result.mesh.num_cells();
+  const std::size_t vertices = result.mesh.num_verts(), cell_count = result.mesh.num_cells();
   AnyMesh out = std::move(result.mesh);
   report_what_format_drops(out, o.output);
   {
@@ -200,7 +228,7 @@ int run_remesh(const RemeshCommandOptions& o, Mesh2 mesh) {
     std::visit([&](const auto& m) { write_mesh(o.output, m); }, out);
   }
   if (!o.json.empty()) write_json(o.json, o.passes == 1 ? passes[0] : nlohmann::json(passes));
-  std::printf("%s: %zu vertices, %zu triangles -> %s\n", o.solution.c_str(), vertices, cells,
+  std::printf("%s: %zu vertices, %zu %s -> %s\n", o.solution.c_str(), vertices, cell_count, cells,
               o.output.c_str());
   return 0;
 }
@@ -224,7 +252,8 @@ void add_remesh_command(CLI::App& app, Run& run) {
           ->type_name("FILE");
   CLI::Option* analytic =
       cmd->add_option("--metric-analytic", o->analytic,
-                      "Use an analytic metric on the unit square: linear2d, polar1-2d, polar2-2d")
+                      "Use an analytic metric: on the unit square linear2d, polar1-2d, "
+                      "polar2-2d; on the unit cube linear, polar1, polar2 (UGAWG)")
           ->type_name("NAME");
   fields->excludes(metric)->excludes(analytic);
   metric->excludes(analytic);
@@ -262,7 +291,20 @@ void add_remesh_command(CLI::App& app, Run& run) {
         if (o->metric.complexity <= 0 && o->metric.error <= 0)
           throw InputError("--complexity", "", "give a target: --complexity N or --error E");
       }
-      if (!o->analytic.empty()) analytic_metric_2d(o->analytic);  // an unknown name: fail early
+      const std::vector<std::string> names_3d = analytic_metric_names_3d();
+      const bool analytic_3d =
+          std::find(names_3d.begin(), names_3d.end(), o->analytic) != names_3d.end();
+      if (!o->analytic.empty() && !analytic_3d) {
+        const std::vector<std::string> names_2d = analytic_metric_names();
+        if (std::find(names_2d.begin(), names_2d.end(), o->analytic) == names_2d.end()) {
+          std::string names;
+          for (const auto& n : names_2d) names += n + ", ";
+          for (const auto& n : names_3d) names += n + (n == names_3d.back() ? "" : ", ");
+          throw InputError(
+              "--metric-analytic", "",
+              "unknown analytic metric '" + o->analytic + "' (there are: " + names + ")");
+        }
+      }
       if (!abilities(o->output).write)
         throw InputError(o->output, "",
                          std::string("cannot write ") + abilities(o->output).name + " files");
@@ -271,11 +313,21 @@ void add_remesh_command(CLI::App& app, Run& run) {
         Progress progress("reading " + o->solution);
         mesh = read_mesh(o->solution);
       }
-      auto* m2 = std::get_if<Mesh2>(&mesh);
-      if (!m2)
+      if (auto* m2 = std::get_if<Mesh2>(&mesh)) {
+        if (analytic_3d)
+          throw InputError(o->solution, "",
+                           "a 2D mesh: the analytic metric '" + o->analytic +
+                               "' is for the unit cube (on the unit square: linear2d, "
+                               "polar1-2d, polar2-2d)");
+        return run_remesh<2>(*o, std::move(*m2));
+      }
+      Mesh3& m3 = std::get<Mesh3>(mesh);
+      if (!o->analytic.empty() && !analytic_3d)
         throw InputError(o->solution, "",
-                         "a 3D mesh: remeshing in 3D arrives with the 3D generator (#8, #10)");
-      return run_remesh(*o, std::move(*m2));
+                         "a 3D mesh: the analytic metric '" + o->analytic +
+                             "' is for the unit square (on the unit cube: linear, polar1, "
+                             "polar2)");
+      return run_remesh<3>(*o, std::move(m3));
     };
   });
 }

@@ -2,7 +2,7 @@
 # local operations, 3D and the remeshing pipeline as issues #4, #7, #8 and #10 land.
 aftmesh_add_module(remesh
   SOURCES src/quality.cpp src/curve.cpp src/aft2d.cpp src/domain2d.cpp src/improve2d.cpp
-    src/transfer.cpp src/conformity.cpp src/remesh2d.cpp src/surface3d.cpp src/aft3d.cpp src/boundary_size.cpp src/improve3d.cpp
+    src/transfer.cpp src/conformity.cpp src/remesh.cpp src/remesh2d.cpp src/remesh3d.cpp src/surface3d.cpp src/aft3d.cpp src/boundary_size.cpp src/improve3d.cpp
     src/geometry3d.cpp src/surface_mesh.cpp src/discrete_surface.cpp
   PUBLIC_DEPS aftmesh::metric aftmesh::core
   PRIVATE_DEPS OpenMeshCore)

@@ -20,7 +20,8 @@ aftmesh_add_test(metric_tests metric metric/mesh_parameters_test.cpp
   metric/gradation_test.cpp metric/solution_metric_test.cpp)
 aftmesh_add_test(remesh_tests remesh remesh/quality_test.cpp remesh/aft2d_test.cpp
   remesh/remesh_test.cpp remesh/surface3d_test.cpp remesh/aft3d_test.cpp remesh/random_surfaces_test.cpp
-  remesh/improve3d_test.cpp remesh/geometry3d_test.cpp remesh/discrete_surface_test.cpp)
+  remesh/improve3d_test.cpp remesh/geometry3d_test.cpp remesh/discrete_surface_test.cpp
+  remesh/remesh3d_test.cpp)
 target_compile_definitions(remesh_tests PRIVATE AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
 target_sources(remesh_tests PRIVATE remesh/fuzz_regressions_test.cpp)
 target_compile_definitions(remesh_tests PRIVATE

@@ -7,6 +7,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -183,6 +184,49 @@ std::shared_ptr<const SizeField<2>> analytic_metric_2d(const std::string& name, 
   for (const std::string& n : analytic_metric_names()) names += (names.empty() ? "" : ", ") + n;
   throw InputError("--metric-analytic", "",
                    "unknown analytic metric '" + name + "' (there are: " + names + ")");
+}
+
+std::vector<std::string> analytic_metric_names_3d() { return {"linear", "polar1", "polar2"}; }
+
+std::shared_ptr<const SizeField<3>> analytic_metric_3d(const std::string& name, double scale) {
+  constexpr double h0 = 0.001;
+  if (!(scale > 0 && std::isfinite(scale)))
+    throw InputError("--metric-analytic", "", "the size divisor must be positive");
+  // Spacings smallest first, as MeshParameters wants them.
+  auto ordered = [scale](std::array<Vector<3>, 3> d, std::array<double, 3> h) {
+    std::array<int, 3> order = {0, 1, 2};
+    std::stable_sort(order.begin(), order.end(), [&h](int a, int b) { return h[a] < h[b]; });
+    MeshParameters<3> p;
+    for (int k = 0; k < 3; ++k) {
+      p.directions.col(k) = d[order[k]];
+      p.spacings[k] = h[order[k]] / scale;
+    }
+    return p;
+  };
+  if (name == "linear")
+    return std::make_shared<AnalyticSizeField<3>>([ordered](const Vector<3>& x) {
+      const double h_z = h0 + 2 * (0.1 - h0) * std::abs(x.z() - 0.5);
+      return ordered({Vector<3>(1, 0, 0), Vector<3>(0, 1, 0), Vector<3>(0, 0, 1)}, {0.1, 0.1, h_z});
+    });
+  if (name == "polar1" || name == "polar2") {
+    const bool two = name == "polar2";
+    return std::make_shared<AnalyticSizeField<3>>([ordered, two](const Vector<3>& x) {
+      const double r = std::hypot(x.x(), x.y()), t = std::atan2(x.y(), x.x());
+      const double h_r = h0 + 2 * (0.1 - h0) * std::abs(r - 0.5);
+      double h_t = 0.1;
+      if (two) {
+        const double d = std::min(10 * std::abs(r - 0.5), 1.0);
+        h_t = 0.1 * d + 0.025 * (1 - d);
+      }
+      return ordered({Vector<3>(std::cos(t), std::sin(t), 0),
+                      Vector<3>(-std::sin(t), std::cos(t), 0), Vector<3>(0, 0, 1)},
+                     {h_r, h_t, 0.1});
+    });
+  }
+  std::string names;
+  for (const std::string& n : analytic_metric_names_3d()) names += (names.empty() ? "" : ", ") + n;
+  throw InputError("--metric-analytic", "",
+                   "unknown 3D analytic metric '" + name + "' (there are: " + names + ")");
 }
 
 template double edge_metric_length<2>(const Vector<2>&, const Vector<2>&, const SizeField<2>&, Id*,

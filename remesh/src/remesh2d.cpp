@@ -13,15 +13,12 @@
 #include <memory>
 #include <numbers>
 
+#include "remesh_detail.hpp"
+
 namespace aftmesh {
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point& start) {
-  const auto now = std::chrono::steady_clock::now();
-  const double s = std::chrono::duration<double>(now - start).count();
-  start = now;
-  return s;
-}
+using detail::seconds_since;
 
 // The old boundary as loops of curves for discretize_boundary (17.3.1, 17.3.10), from the
 // boundary sides of the old cells (oriented with the domain on their left, whatever the
@@ -168,70 +165,12 @@ RemeshResult<2> remesh_in(const Mesh2& old, const BackgroundMesh<2>& located,
   return out;
 }
 
-// The fields of the old mesh that remeshing writes itself are not carried over.
-Mesh2 without_metric_fields(const Mesh2& old) {
-  Mesh2 m = old;
-  std::erase_if(m.vert_fields, [](const Field& f) {
-    return f.name == "metric" || f.name == "spacings" || f.name == "directions";
-  });
-  return m;
-}
-
 }  // namespace
 
-// 3D arrives with #10: only the 2D instantiations are built.
-template <int Dim>
-RemeshResult<Dim> remesh(const SimplexMesh<Dim>& old, const SizeField<Dim>& field,
-                         const RemeshOptions& o, const std::string& source) {
-  static_assert(Dim == 2);
-  auto clock = std::chrono::steady_clock::now();
-  RemeshReport report;
-  const BackgroundMesh<2> located = background_of<2>(old, {}, source);
-  report.seconds_background = seconds_since(clock);
-  return remesh_in(o.metric_fields ? without_metric_fields(old) : old, located, field, o, source,
-                   report);
+RemeshResult<2> detail::remesh_located(const Mesh2& old, const BackgroundMesh<2>& located,
+                                       const SizeField<2>& field, const RemeshOptions& o,
+                                       const std::string& source, RemeshReport report) {
+  return remesh_in(old, located, field, o, source, std::move(report));
 }
-
-template <int Dim>
-RemeshResult<Dim> remesh(const SimplexMesh<Dim>& old, const std::vector<Matrix<Dim>>& metric,
-                         const RemeshOptions& o, const std::string& source) {
-  static_assert(Dim == 2);
-  auto clock = std::chrono::steady_clock::now();
-  RemeshReport report;
-  if (metric.size() != std::size_t(old.num_verts()))
-    throw InputError(source, "",
-                     std::to_string(metric.size()) + " metric values for " +
-                         std::to_string(old.num_verts()) + " vertices");
-  // 17.3.7: the old mesh, with the metric at its vertices, is the background mesh.
-  auto background =
-      std::make_shared<const BackgroundMesh<2>>(background_of<2>(old, metric, source));
-  const BackgroundSizeField<2> field(background, o.interpolation);
-  report.seconds_background = seconds_since(clock);
-  return remesh_in(o.metric_fields ? without_metric_fields(old) : old, *background, field, o,
-                   source, report);
-}
-
-template <int Dim>
-RemeshResult<Dim> adapt_to_solution(const SimplexMesh<Dim>& old,
-                                    const SolutionMetricOptions& metric_options,
-                                    const RemeshOptions& o, const std::string& source,
-                                    SolutionMetricReport* metric_report) {
-  static_assert(Dim == 2);
-  auto clock = std::chrono::steady_clock::now();
-  const std::vector<Matrix<2>> metric =
-      solution_metric<2>(old, metric_options, source, metric_report);
-  const double seconds = seconds_since(clock);
-  RemeshResult<2> out = remesh<2>(old, metric, o, source);
-  out.report.seconds_metric = seconds;
-  return out;
-}
-
-template RemeshResult<2> remesh<2>(const SimplexMesh<2>&, const SizeField<2>&, const RemeshOptions&,
-                                   const std::string&);
-template RemeshResult<2> remesh<2>(const SimplexMesh<2>&, const std::vector<Matrix<2>>&,
-                                   const RemeshOptions&, const std::string&);
-template RemeshResult<2> adapt_to_solution<2>(const SimplexMesh<2>&, const SolutionMetricOptions&,
-                                              const RemeshOptions&, const std::string&,
-                                              SolutionMetricReport*);
 
 }  // namespace aftmesh

@@ -146,6 +146,33 @@ TEST(RemeshCmd, AnalyticMetricPasses) {
   EXPECT_NE(r.out.find("conformity (the analytic metric linear2d)"), std::string::npos) << r.out;
 }
 
+// 3D (#10): a tetrahedral mesh of the unit cube remeshed to the UGAWG linear metric (sizes
+// doubled), the report in JSON; a 2D analytic metric on it is refused.
+TEST(RemeshCmd, RemeshesATetrahedralMeshToAnAnalyticMetric) {
+  const std::string cube = temp("cube3d.mesh"), out = temp("cube3d-linear.h5"),
+                    json = temp("cube3d-linear.json");
+  Result r = run("mesh " AFTMESH_CASES "/cube/surface.mesh --size 0.1 -o " + cube);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("remesh " + cube + " --metric-analytic linear --metric-scale 0.5 --passes 2 --json " +
+          json + " -o " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("conformity (the analytic metric linear)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("tetrahedra"), std::string::npos) << r.out;
+  const nlohmann::json report = nlohmann::json::parse(slurp(json));
+  ASSERT_TRUE(report.is_array());
+  ASSERT_EQ(report.size(), 2u);
+  EXPECT_EQ(report[1]["new"]["patches"], 6);
+  EXPECT_GT(report[1]["conformity_analytic"]["in_range_fraction"].get<double>(), 0.8);
+  EXPECT_GT(report[1]["new"]["cells"].get<int>(), 1000);
+
+  const std::string never = temp("cube3d-never.h5");
+  r = run("remesh " + cube + " --metric-analytic linear2d -o " + never);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("unit square"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(never));
+}
+
 TEST(RemeshCmd, BadInputIsOneLineAndExit2) {
   const std::string sol = solution("bad"), out = temp("never.h5");
   for (const std::string& args :

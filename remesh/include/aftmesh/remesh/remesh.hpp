@@ -9,8 +9,10 @@
 //   -> solution transfer (transfer.hpp) -> the new mesh with fields, markers and the metric.
 // The in-memory API for solver coupling; `aftmesh remesh` and `aftmesh adapt` call it.
 //
-// Templated on the dimension; 2D is what is implemented (3D arrives with #10: the 3D
-// instantiations are not built yet).
+// In 3D (#10) the same pipeline with the 3D pieces: the old boundary triangulation remeshed to
+// the metric as a discrete surface (#9 point 3, discrete_surface.hpp: patches split at markers
+// and at the corner angle, which is its feature angle), then the 3D generator (17.3.14) and the
+// improvement in the metric (improve3d.hpp).
 #include <aftmesh/core/mesh.hpp>
 #include <aftmesh/metric/interpolation.hpp>
 #include <aftmesh/metric/size_field.hpp>
@@ -24,7 +26,8 @@
 namespace aftmesh {
 
 struct RemeshOptions {
-  // A boundary node where the boundary turns by more than this (degrees) is a corner, kept.
+  // A boundary node where the boundary turns by more than this (degrees) is a corner, kept;
+  // in 3D, an edge where the boundary's faces turn by more is a feature edge, kept.
   double corner_angle = 30;
   // Follow the old boundary by a spline through its nodes between fixed points (curved
   // boundaries), instead of by the polygon of its nodes (exact for polygonal boundaries).
@@ -64,10 +67,17 @@ MetricConformity metric_conformity(const SimplexMesh<Dim>& mesh, const SizeField
 
 struct RemeshReport {
   std::size_t old_vertices = 0, old_cells = 0, new_vertices = 0, new_cells = 0;
-  std::size_t boundary_sides = 0, fixed_points = 0;  // of the new boundary
-  // The areas the old cells and the new boundary enclose: equal for polygonal boundaries
-  // (straight between fixed points); smaller where new sides cut across old boundary nodes
-  // that turn by less than the corner angle.
+  // Of the new boundary: sides and fixed points in 2D; in 3D faces and curves (feature and
+  // chart curves), and the patches and charts of the old boundary (discrete_surface.hpp).
+  std::size_t boundary_sides = 0, fixed_points = 0;
+  std::size_t patches = 0, charts = 0;
+  // In 3D, the new surface's share of edges of metric length in [1/sqrt2, sqrt2] and its
+  // smallest angle (degrees).
+  double surface_in_range = 0, surface_min_angle = 0;
+  // The areas (volumes in 3D) the old cells and the new boundary enclose: equal for polygonal
+  // boundaries (straight between fixed points); smaller where new sides cut across old
+  // boundary nodes that turn by less than the corner angle (in 3D: differ where the new
+  // surface follows the curved surface the old one approximates).
   double old_area = 0, new_area = 0;
   // Seconds per stage.
   double seconds_metric = 0, seconds_background = 0, seconds_boundary = 0, seconds_generation = 0,
@@ -119,11 +129,29 @@ std::vector<Matrix<Dim>> implied_metric(const SimplexMesh<Dim>& mesh);
 std::shared_ptr<const SizeField<2>> analytic_metric_2d(const std::string& name, double scale = 1);
 std::vector<std::string> analytic_metric_names();
 
+// The UGAWG analytic metrics themselves, on the unit cube (h0 = 0.001, r = sqrt(x^2 + y^2),
+// t = atan2(y, x), R(t) the rotation by t about z):
+//   linear: diag(0.1^-2, 0.1^-2, h_z^-2), h_z = h0 + 2 (0.1 - h0) |z - 0.5|
+//   polar1: R(t) diag(h_r^-2, h_t^-2, h_z^-2) R(t)^T, h_r = h0 + 2 (0.1 - h0) |r - 0.5|,
+//           h_t = h_z = 0.1
+//   polar2: as polar1 with h_t = 0.1 d + 0.025 (1 - d), d = min(10 |r - 0.5|, 1)
+// Every size divided by `scale`. InputError for an unknown name.
+std::shared_ptr<const SizeField<3>> analytic_metric_3d(const std::string& name, double scale = 1);
+std::vector<std::string> analytic_metric_names_3d();
+
 extern template RemeshResult<2> remesh<2>(const SimplexMesh<2>&, const SizeField<2>&,
                                           const RemeshOptions&, const std::string&);
 extern template RemeshResult<2> remesh<2>(const SimplexMesh<2>&, const std::vector<Matrix<2>>&,
                                           const RemeshOptions&, const std::string&);
 extern template RemeshResult<2> adapt_to_solution<2>(const SimplexMesh<2>&,
+                                                     const SolutionMetricOptions&,
+                                                     const RemeshOptions&, const std::string&,
+                                                     SolutionMetricReport*);
+extern template RemeshResult<3> remesh<3>(const SimplexMesh<3>&, const SizeField<3>&,
+                                          const RemeshOptions&, const std::string&);
+extern template RemeshResult<3> remesh<3>(const SimplexMesh<3>&, const std::vector<Matrix<3>>&,
+                                          const RemeshOptions&, const std::string&);
+extern template RemeshResult<3> adapt_to_solution<3>(const SimplexMesh<3>&,
                                                      const SolutionMetricOptions&,
                                                      const RemeshOptions&, const std::string&,
                                                      SolutionMetricReport*);

@@ -1,0 +1,163 @@
+// Remeshing a 3D mesh to a metric (#10): the pipeline of remesh.hpp with the 3D pieces. The
+// old boundary triangulation is remeshed to the metric as a discrete surface (#9 point 3,
+// 17.3.13: patches split at markers and feature edges, meshed in their charts), the new
+// surface is the front of the 3D generator (17.3.14), and the tetrahedra are improved in the
+// metric (#8 point 4) before the fields are carried over.
+#include <aftmesh/core/error.hpp>
+#include <aftmesh/core/simplex.hpp>
+#include <aftmesh/core/topology.hpp>
+#include <aftmesh/core/validation.hpp>
+#include <aftmesh/remesh/aft3d.hpp>
+#include <aftmesh/remesh/discrete_surface.hpp>
+#include <aftmesh/remesh/improve3d.hpp>
+#include <aftmesh/remesh/remesh.hpp>
+#include <aftmesh/remesh/surface3d.hpp>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "remesh_detail.hpp"
+
+namespace aftmesh {
+namespace {
+
+using detail::seconds_since;
+
+// The old boundary: the boundary faces of the old cells (oriented with the domain on their
+// positive side, whatever the orientation of the listed facets), each with the marker of its
+// listed facet (0 if it has none), on the old boundary vertices only.
+Mesh3 old_surface(const Mesh3& cells, const Mesh3& old) {
+  std::map<std::array<Id, 3>, int> listed;
+  for (Id f = 0; f < old.num_facets(); ++f) {
+    const auto facet = old.facet(f);
+    std::array<Id, 3> s = {facet[0], facet[1], facet[2]};
+    std::sort(s.begin(), s.end());
+    listed[s] = old.facet_marker[f];
+  }
+  Mesh3 surface;
+  std::vector<Id> renumbered(cells.num_verts(), no_id);
+  for (const std::array<Id, 3>& face : boundary_facets(cells)) {
+    std::array<Id, 3> s = face, f{};
+    std::sort(s.begin(), s.end());
+    const auto it = listed.find(s);
+    for (int k = 0; k < 3; ++k) {
+      if (renumbered[face[k]] == no_id)
+        renumbered[face[k]] = surface.add_vertex(cells.point(face[k]));
+      f[k] = renumbered[face[k]];
+    }
+    surface.add_facet(f, it == listed.end() ? 0 : it->second);
+  }
+  return surface;
+}
+
+}  // namespace
+
+RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>& located,
+                                       const SizeField<3>& field, const RemeshOptions& o,
+                                       const std::string& source, RemeshReport report) {
+  auto clock = std::chrono::steady_clock::now();
+  report.old_vertices = old.num_verts();
+  report.old_cells = old.num_cells();
+  const Mesh3& cells = located.mesh();
+
+  // What the metric asks for: the metric volume of the old cells (sqrt(det M) = |det T| at each
+  // centroid) over the volume of the unit regular tetrahedron, 1 / (6 sqrt 2). An estimate,
+  // refused past the limit before anything is made.
+  double metric_volume = 0;
+  Id hint = no_id;
+  for (Id c = 0; c < cells.num_cells(); ++c) {
+    const auto v = cells.cell(c);
+    const double volume = signed_measure<3>({cells.point_data(v[0]), cells.point_data(v[1]),
+                                             cells.point_data(v[2]), cells.point_data(v[3])});
+    const Vector<3> centroid =
+        (cells.point(v[0]) + cells.point(v[1]) + cells.point(v[2]) + cells.point(v[3])) / 4;
+    report.old_area += volume;
+    metric_volume += volume * std::abs(field.transformation(centroid, &hint).determinant());
+  }
+  const double asked = metric_volume * 6 * std::sqrt(2.0);
+  if (!(asked <= o.limits.max_triangles))
+    throw InputError(source, "",
+                     "the metric asks for about " + format_count(asked) +
+                         " tetrahedra, more than the limit of " +
+                         format_count(o.limits.max_triangles) +
+                         " (check the metric's units; the limit can be raised)");
+
+  // The boundary, remeshed to the metric as a discrete surface (#9 point 3, 17.3.13); corners
+  // of the old boundary are its feature edges.
+  DiscreteSurfaceOptions surface_options;
+  surface_options.feature_angle = o.corner_angle;
+  surface_options.limits = o.limits;
+  DiscreteSurfaceStats surface_stats;
+  ClosedSurface closed;
+  const Mesh3 triangles = remesh_surface(old_surface(cells, old), field, source, surface_options,
+                                         &surface_stats, &closed);
+  report.boundary_sides = closed.faces.size();
+  report.fixed_points = surface_stats.curves;
+  report.patches = surface_stats.patches;
+  report.charts = surface_stats.charts;
+  report.new_area = closed.volume;
+  const SurfaceQuality surface = surface_quality(triangles, field);
+  report.surface_in_range = surface.in_band;
+  report.surface_min_angle = surface.min_angle;
+  report.seconds_boundary = seconds_since(clock);
+
+  // The tetrahedra (17.3.14) and their improvement in the metric (#8 point 4).
+  Aft3Options aft;
+  aft.max_tetrahedra = std::size_t(std::min(4 * o.limits.max_triangles, double(1 << 30) - 1));
+  Aft3Result made = advance_front_3d(Front3::from(closed), field, aft);
+  if (made.status != Aft3Result::Status::done) throw WorkError(source + ": " + made.message);
+  report.seconds_generation = seconds_since(clock);
+  if (o.improve) {
+    const Improve3Stats improved = improve_mesh_3d(made.mesh, field);
+    report.swaps = improved.swaps23 + improved.swaps32 + improved.edge_removals;
+    report.moves = improved.moves;
+  }
+  report.seconds_improvement = seconds_since(clock);
+
+  RemeshResult<3> out;
+  out.mesh = std::move(made.mesh);
+  Mesh3& mesh = out.mesh;
+  CheckOptions check;
+  check.expected_measure = closed.volume;
+  check.measure_tolerance = 1e-12;
+  const MeshCheck checked = check_mesh(mesh, check);
+  if (!checked.ok())
+    throw WorkError(source + ": the remeshed mesh is invalid: " + checked.problems.front());
+
+  // Cell markers (regions): the old cell that holds each new centroid.
+  if (!old.cell_marker.empty()) {
+    hint = no_id;
+    mesh.cell_marker.assign(mesh.num_cells(), 0);
+    for (Id c = 0; c < mesh.num_cells(); ++c) {
+      Vector<3> centroid = Vector<3>::Zero();
+      for (Id v : mesh.cell(c)) centroid += mesh.point(v) / 4.0;
+      mesh.cell_marker[c] =
+          old.cell_marker[located.original_cell(located.locate(centroid, &hint).cell)];
+    }
+  }
+  transfer_fields<3>(old, located, mesh, o.transfer, o.fields, source);
+  if (o.metric_fields) {
+    std::vector<Matrix<3>> metric(mesh.num_verts());
+    hint = no_id;
+    for (Id v = 0; v < mesh.num_verts(); ++v) {
+      const Matrix<3> t = field.transformation(mesh.point(v), &hint);
+      metric[v] = t.transpose() * t;
+    }
+    set_metric_fields(mesh, metric);
+  }
+  report.seconds_transfer = seconds_since(clock);
+  report.conformity = metric_conformity(mesh, field);
+  report.seconds_conformity = seconds_since(clock);
+  report.new_vertices = mesh.num_verts();
+  report.new_cells = mesh.num_cells();
+  out.report = std::move(report);
+  return out;
+}
+
+}  // namespace aftmesh
