@@ -92,7 +92,9 @@ double complexity_at(const AdaptOptions& o, int i) {
 
 // The options of solution_metric for the remesh that iteration i makes of `solution`;
 // InputError for bad metric options (a bad norm, h_min above h_max).
-SolutionMetricOptions metric_options(const AdaptOptions& o, int i, const Mesh2& solution) {
+template <int Dim>
+SolutionMetricOptions metric_options(const AdaptOptions& o, int i,
+                                     const SimplexMesh<Dim>& solution) {
   MetricCliOptions m = o.metric;
   m.complexity = complexity_at(o, i);
   m.error = 0;
@@ -115,16 +117,21 @@ std::string solver_extension(const std::string& format) {
   return ext;
 }
 
-Mesh2 read_2d(const std::string& path) {
+AnyMesh read_any(const std::string& path) {
   if (!fs::exists(path)) throw InputError(path, "", "no such file");
-  AnyMesh any;
-  {
-    Progress progress("reading " + path);
-    any = read_mesh(path);
-  }
-  if (!std::holds_alternative<Mesh2>(any))
-    throw InputError(path, "", "a 3D mesh: aftmesh adapt remeshes 2D meshes only");
-  return std::get<Mesh2>(std::move(any));
+  Progress progress("reading " + path);
+  return read_mesh(path);
+}
+
+// A mesh of the loop's dimension (that of its initial mesh).
+template <int Dim>
+SimplexMesh<Dim> read_dim(const std::string& path) {
+  AnyMesh any = read_any(path);
+  if (!std::holds_alternative<SimplexMesh<Dim>>(any))
+    throw InputError(path, "",
+                     std::string(Dim == 2 ? "a 3D mesh in a 2D loop" : "a 2D mesh in a 3D loop") +
+                         " (the loop's dimension is its initial mesh's)");
+  return std::get<SimplexMesh<Dim>>(std::move(any));
 }
 
 // Removes a mesh file left by an earlier run and, for Medit, the .sol beside it, which
@@ -136,16 +143,18 @@ void remove_mesh_file(const std::string& path) {
 
 // Writes what the format holds; what it drops is said once a run, not every iteration (the
 // notes are left out).
-void write_for_solver(const std::string& path, Mesh2 mesh) {
+template <int Dim>
+void write_for_solver(const std::string& path, SimplexMesh<Dim> mesh) {
   AnyMesh any = std::move(mesh);
   report_what_format_drops(any, path, true);
   Progress progress("writing " + path);
   remove_mesh_file(path);
-  write_mesh(path, std::get<Mesh2>(any));
+  write_mesh(path, std::get<SimplexMesh<Dim>>(any));
 }
 
 // Every adapted field is a scalar vertex field of the solution.
-void check_fields(const Mesh2& solution, const std::vector<std::string>& fields,
+template <int Dim>
+void check_fields(const SimplexMesh<Dim>& solution, const std::vector<std::string>& fields,
                   const std::string& path) {
   for (const std::string& name : fields) {
     const Field* f = solution.vert_field(name);
@@ -166,8 +175,9 @@ void check_fields(const Mesh2& solution, const std::vector<std::string>& fields,
 // The solver's fields on the mesh it was given, which keeps our boundary markers whatever the
 // solver writes of them: copied when the solution has the same vertices and cells, else
 // transferred (P1, exact at vertices that coincide; solvers may renumber).
-Mesh2 on_solver_mesh(Mesh2 mesh, const Mesh2& solution, const std::string& source,
-                     bool* renumbered) {
+template <int Dim>
+SimplexMesh<Dim> on_solver_mesh(SimplexMesh<Dim> mesh, const SimplexMesh<Dim>& solution,
+                                const std::string& source, bool* renumbered) {
   mesh.vert_fields.clear();
   mesh.cell_fields.clear();
   *renumbered = mesh.coords != solution.coords || mesh.cell2vert != solution.cell2vert;
@@ -180,21 +190,29 @@ Mesh2 on_solver_mesh(Mesh2 mesh, const Mesh2& solution, const std::string& sourc
   return mesh;
 }
 
-json counts(const Mesh2& mesh) {
+// The reports' name of the cells: "triangles" in 2D, "tetrahedra" in 3D.
+template <int Dim>
+const char* cells_key() {
+  return Dim == 2 ? "triangles" : "tetrahedra";
+}
+
+template <int Dim>
+json counts(const SimplexMesh<Dim>& mesh) {
   return {{"vertices", mesh.num_verts()},
-          {"triangles", mesh.num_cells()},
+          {cells_key<Dim>(), mesh.num_cells()},
           {"boundary_sides", mesh.num_facets()}};
 }
 
-// Each vertex's share of the area: a third of each of its triangles.
-std::vector<double> vertex_areas(const Mesh2& mesh) {
+// Each vertex's share of the area (volume in 3D): 1/(Dim+1) of each of its cells.
+template <int Dim>
+std::vector<double> vertex_areas(const SimplexMesh<Dim>& mesh) {
   std::vector<double> area(mesh.num_verts(), 0.0);
   for (Id c = 0; c < mesh.num_cells(); ++c) {
     const auto v = mesh.cell(c);
-    const Eigen::Vector2d a = mesh.point(v[1]) - mesh.point(v[0]);
-    const Eigen::Vector2d b = mesh.point(v[2]) - mesh.point(v[0]);
-    const double third = std::abs(a.x() * b.y() - a.y() * b.x()) / 6;
-    for (Id w : v) area[w] += third;
+    Matrix<Dim> e;
+    for (int k = 0; k < Dim; ++k) e.col(k) = mesh.point(v[k + 1]) - mesh.point(v[0]);
+    const double share = std::abs(e.determinant()) / (Dim == 2 ? 2 : 6) / (Dim + 1);
+    for (Id w : v) area[w] += share;
   }
   return area;
 }
@@ -203,9 +221,11 @@ std::vector<double> vertex_areas(const Mesh2& mesh) {
 // `current`: the L2 norm of the difference (its root mean square over the domain, vertex areas
 // as weights) and its largest value, both divided by the field's range on `current` (by 1 when
 // it is constant).
-json field_change(const Mesh2& previous, const std::string& previous_source, const Mesh2& current,
-                  const std::vector<std::string>& fields, TransferMode mode) {
-  Mesh2 carried;  // the geometry of `current` only
+template <int Dim>
+json field_change(const SimplexMesh<Dim>& previous, const std::string& previous_source,
+                  const SimplexMesh<Dim>& current, const std::vector<std::string>& fields,
+                  TransferMode mode) {
+  SimplexMesh<Dim> carried;  // the geometry of `current` only
   carried.coords = current.coords;
   carried.cell2vert = current.cell2vert;
   carried.facet2vert = current.facet2vert;
@@ -235,16 +255,17 @@ json field_change(const Mesh2& previous, const std::string& previous_source, con
 
 // The solution's metric of the given complexity, the solution remeshed to it with its fields
 // transferred, written to `next.mesh`; the remesh's report as JSON.
-json remesh_to_next(const Mesh2& solution, const std::string& source, const AdaptOptions& o, int i,
-                    const IterationFiles& next) {
+template <int Dim>
+json remesh_to_next(const SimplexMesh<Dim>& solution, const std::string& source,
+                    const AdaptOptions& o, int i, const IterationFiles& next) {
   const SolutionMetricOptions metric = metric_options(o, i, solution);
   RemeshOptions options;
   options.transfer = transfer_mode(o.transfer);
   SolutionMetricReport metric_report;
   const auto start = std::chrono::steady_clock::now();
-  RemeshResult<2> result = [&] {
+  RemeshResult<Dim> result = [&] {
     Progress progress("remeshing " + source);
-    return adapt_to_solution<2>(solution, metric, options, source, &metric_report);
+    return adapt_to_solution<Dim>(solution, metric, options, source, &metric_report);
   }();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -282,9 +303,9 @@ json read_json(const std::string& path) {
 // The one line printed when an iteration is complete.
 void print_status(int i, const json& report) {
   const json& mesh = report["mesh"];
-  std::printf("iteration %02d: %d vertices, %d triangles; solver %.2f s", i,
-              mesh["vertices"].get<int>(), mesh["triangles"].get<int>(),
-              report["solver"]["seconds"].get<double>());
+  const char* cells = mesh.contains("tetrahedra") ? "tetrahedra" : "triangles";
+  std::printf("iteration %02d: %d vertices, %d %s; solver %.2f s", i, mesh["vertices"].get<int>(),
+              mesh[cells].get<int>(), cells, report["solver"]["seconds"].get<double>());
   for (const auto& [name, c] : report["field_change"].items())
     std::printf("; change of %s %.3g (L2), %.3g (max)", name.c_str(),
                 c["relative_l2"].get<double>(), c["relative_linf"].get<double>());
@@ -329,27 +350,24 @@ void check_options(const AdaptOptions& o) {
                      "iterations, or give another folder");
 }
 
-int run_adapt(const AdaptOptions& o) {
-  check_options(o);
-  const Layout layout(o.output, solver_extension(o.format));
+// The loop from iteration `start` on, in the dimension of `first`: the initial mesh when start
+// is 0, else the mesh of iteration start - 1.
+template <int Dim>
+int run_adapt_from(const AdaptOptions& o, const Layout& layout, int start, SimplexMesh<Dim> first) {
   const TransferMode mode = transfer_mode(o.transfer);
   const int K = o.iterations;
-  int start = 0;
-  if (o.resume)
-    while (start < K && layout.complete(start)) ++start;
-
   // What the first iteration to run starts from.
-  Mesh2 initial, previous_solution;
+  SimplexMesh<Dim> initial, previous_solution;
   json previous_report;
   if (start == 0) {
-    initial = read_2d(o.initial);  // before DIR is made: bad input leaves nothing behind
+    initial = std::move(first);  // read before DIR is made: bad input leaves nothing behind
     metric_options(o, 0, initial);
   } else if (start < K) {
     const IterationFiles last = layout.at(start - 1), next = layout.at(start);
     std::printf("resuming %s at iteration %02d (%d complete)\n", o.output.c_str(), start, start);
     bool renumbered = false;
     previous_solution =
-        on_solver_mesh(read_2d(last.mesh), read_2d(last.solution), last.solution, &renumbered);
+        on_solver_mesh(std::move(first), read_dim<Dim>(last.solution), last.solution, &renumbered);
     metric_options(o, start - 1, previous_solution);
     previous_report = read_json(last.report);
     if (previous_report["remesh"].is_null() || !fs::exists(next.mesh)) {
@@ -379,7 +397,7 @@ int run_adapt(const AdaptOptions& o) {
     } else {
       const json& r = previous_report["remesh"];
       report["mesh"] = {{"vertices", r["new"]["vertices"]},
-                        {"triangles", r["new"]["cells"]},
+                        {cells_key<Dim>(), r["new"]["cells"]},
                         {"boundary_sides", r["new"]["boundary_sides"]},
                         {"made_by", made_by(r, "../" + layout.at(i - 1).name + "/" +
                                                    fs::path(files.solution).filename().string())}};
@@ -397,13 +415,14 @@ int run_adapt(const AdaptOptions& o) {
                         {"seconds", run.seconds},
                         {"log", "solver.log"}};
 
-    const Mesh2 written = read_2d(files.solution);
+    const SimplexMesh<Dim> written = read_dim<Dim>(files.solution);
     check_fields(written, o.metric.fields, files.solution);
     bool renumbered = false;
-    Mesh2 solution = on_solver_mesh(read_2d(files.mesh), written, files.solution, &renumbered);
+    SimplexMesh<Dim> solution =
+        on_solver_mesh(read_dim<Dim>(files.mesh), written, files.solution, &renumbered);
     report["solution"] = {{"file", fs::path(files.solution).filename().string()},
                           {"vertices", written.num_verts()},
-                          {"triangles", written.num_cells()},
+                          {cells_key<Dim>(), written.num_cells()},
                           {"fields_onto_mesh", renumbered ? "transferred" : "copied"}};
     report["field_change"] = json::object();
     if (i > 0) {
@@ -420,7 +439,29 @@ int run_adapt(const AdaptOptions& o) {
     previous_solution = std::move(solution);
     previous_report = std::move(report);
   }
-  if (start >= K) std::printf("%s: all %d iterations are complete\n", o.output.c_str(), K);
+  return 0;
+}
+
+int run_adapt(const AdaptOptions& o) {
+  check_options(o);
+  const Layout layout(o.output, solver_extension(o.format));
+  const int K = o.iterations;
+  int start = 0;
+  if (o.resume)
+    while (start < K && layout.complete(start)) ++start;
+  if (start < K) {
+    // The loop's dimension is its initial mesh's (2D or 3D, #7 and #10).
+    AnyMesh first = read_any(start == 0 ? o.initial : layout.at(start - 1).mesh);
+    const int code = std::visit(
+        [&](auto& mesh) {
+          constexpr int dim = std::decay_t<decltype(mesh)>::dim;
+          return run_adapt_from<dim>(o, layout, start, std::move(mesh));
+        },
+        first);
+    if (code != 0) return code;
+  } else {
+    std::printf("%s: all %d iterations are complete\n", o.output.c_str(), K);
+  }
 
   std::vector<json> reports;
   for (int i = 0; i < K; ++i) reports.push_back(read_json(layout.at(i).report));
@@ -445,7 +486,8 @@ void add_adapt_command(CLI::App& app, Run& run) {
   auto o = std::make_shared<AdaptOptions>();
   CLI::App* cmd = app.add_subcommand(
       "adapt",
-      "The adaptive loop with an external solver: solve, remesh to the solution, repeat (2D)");
+      "The adaptive loop with an external solver: solve, remesh to the solution, repeat (2D or "
+      "3D)");
   cmd->add_option("--solver", o->solver,
                   "The solver, run by /bin/sh -c: {mesh} and {solution} are replaced by the "
                   "quoted paths of the mesh it reads and the solution it writes")

@@ -30,6 +30,9 @@ std::string summary_table(const std::vector<json>& reports,
                                    "edges in range", "min quality", "mean quality"};
   for (const std::string& f : fields) head.push_back("change " + f);
   head.insert(head.end(), {"solver s", "remesh s"});
+  // 3D loops report tetrahedra (#10), 2D loops triangles.
+  const bool tetrahedra = !reports.empty() && reports.front()["mesh"].contains("tetrahedra");
+  if (tetrahedra) head[2] = "tetrahedra";
   rows.push_back(head);
   for (const json& r : reports) {
     std::vector<std::string> row;
@@ -37,7 +40,7 @@ std::string summary_table(const std::vector<json>& reports,
     const json& by = mesh["made_by"];
     row.push_back(format("%02.0f", r["iteration"].get<double>()));
     row.push_back(std::to_string(mesh["vertices"].get<long>()));
-    row.push_back(std::to_string(mesh["triangles"].get<long>()));
+    row.push_back(std::to_string(mesh[tetrahedra ? "tetrahedra" : "triangles"].get<long>()));
     if (by.is_null()) {
       row.insert(row.end(), {"-", "-", "-", "-"});
     } else {

@@ -56,6 +56,23 @@ json report(const std::string& dir, const std::string& iteration) {
 
 bool is_png(const std::string& path) { return slurp(path).rfind("\x89PNG\r\n\x1a\n", 0) == 0; }
 
+// 3D (#10): the same loop on tetrahedra, the unit cube meshed by the tool at h = 0.2.
+TEST(AdaptCommand, RunsIn3D) {
+  const std::string initial = temp("initial3d.mesh"), dir = fresh("loop3d");
+  Result r = run("mesh " AFTMESH_CASES "/cube/surface.mesh --size 0.2 -o " + initial);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run(
+      "adapt " + solver() + " --initial " + initial +
+      " --iterations 2 --complexity 1500 --field u --hmax 0.3 --gradation 1.5 --format h5 -o '" +
+      dir + "'");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const json second = report(dir, "iter-01");
+  EXPECT_GT(second["mesh"]["tetrahedra"].get<int>(), 1000);
+  EXPECT_GT(second["mesh"]["made_by"]["conformity"]["in_range_fraction"].get<double>(), 0.5);
+  EXPECT_NE(slurp(dir + "/summary.txt").find("tetrahedra"), std::string::npos);
+  EXPECT_NE(r.out.find("tetrahedra"), std::string::npos) << r.out;
+}
+
 TEST(AdaptCommand, ThreeIterationsKeepMeshesSolutionsReportsSummaryAndPlot) {
   const std::string dir = fresh("loop");
   const Result r = run(adapt(solver(), initial_mesh(), dir, 3));
