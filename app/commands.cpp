@@ -7,6 +7,7 @@
 #include <aftmesh/remesh/geometry3d.hpp>
 #include <aftmesh/remesh/improve2d.hpp>
 #include <aftmesh/remesh/quality.hpp>
+#include <aftmesh/remesh/remesh.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
 
 #include <algorithm>
@@ -27,6 +28,7 @@
 #include "mesh3d.hpp"
 #include "plot.hpp"
 #include "progress.hpp"
+#include "remesh_report.hpp"
 #include "stage_times.hpp"
 
 namespace aftmesh::cli {
@@ -107,6 +109,8 @@ void add_mesh_command(CLI::App& app, Run& run) {
     double max_elements = MeshLimits{}.max_triangles;
     bool timings = false, surface_only = false, remesh_surface = false;
     double feature_angle = 30;
+    std::string analytic;
+    double analytic_scale = 1;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -129,6 +133,17 @@ void add_mesh_command(CLI::App& app, Run& run) {
                   "background mesh, with sources; for a surface, sources alone refine the sizes "
                   "grown from the boundary")
       ->excludes("--size");
+  CLI::Option* analytic =
+      cmd->add_option("--metric-analytic", o->analytic,
+                      "Mesh to an analytic metric: on the unit square linear2d, polar1-2d, "
+                      "polar2-2d; on the unit cube linear, polar1, polar2 (UGAWG; a surface is "
+                      "remeshed to it first); prints the conformity to it")
+          ->type_name("NAME")
+          ->excludes("--size")
+          ->excludes("--control");
+  cmd->add_option("--metric-scale", o->analytic_scale, "Divide the analytic metric's sizes by S")
+      ->check(positive_number)
+      ->needs(analytic);
   cmd->add_option("--max-elements", o->max_elements,
                   "Refuse a size field that asks for more elements than this (default 5e7)")
       ->check(positive_number);
@@ -151,11 +166,24 @@ void add_mesh_command(CLI::App& app, Run& run) {
       std::string extension = std::filesystem::path(o->domain).extension().string();
       std::transform(extension.begin(), extension.end(), extension.begin(),
                      [](unsigned char c) { return char(std::tolower(c)); });
-      const MeshSurfaceOptions options{o->domain,       o->output,         o->control,
-                                       o->size,         o->max_elements,   o->timings,
-                                       o->surface_only, o->remesh_surface, o->feature_angle};
+      MeshSurfaceOptions options{
+          o->domain,  o->output,       o->control,        o->size,          o->max_elements,
+          o->timings, o->surface_only, o->remesh_surface, o->feature_angle, {},
+          {}};
+      const std::vector<std::string> names_3d = analytic_metric_names_3d();
+      const bool analytic_3d =
+          std::find(names_3d.begin(), names_3d.end(), o->analytic) != names_3d.end();
+      if (!o->analytic.empty() && extension != ".json" && !analytic_3d)
+        throw InputError("--metric-analytic", "",
+                         "'" + o->analytic + "' is not a 3D analytic metric (on the unit cube: " +
+                             "linear, polar1, polar2)");
+      if (analytic_3d) {
+        options.analytic = analytic_metric_3d(o->analytic, o->analytic_scale);
+        options.analytic_name = o->analytic;
+        if (extension != ".json") options.remesh_surface = true;
+      }
       if (extension != ".json") {
-        if (o->surface_only && !o->remesh_surface)
+        if (o->surface_only && !options.remesh_surface)
           throw InputError("--surface-only", "",
                            "is for 3D geometry files (docs/geometry.md) and --remesh-surface; " +
                                o->domain + " is already a surface");
@@ -166,7 +194,19 @@ void add_mesh_command(CLI::App& app, Run& run) {
         throw InputError(
             "--remesh-surface", "",
             "is for surface triangulations (.stl, .msh, .mesh); " + o->domain + " is a JSON file");
-      if (is_geometry_3d(spec)) return mesh_geometry(options);
+      if (is_geometry_3d(spec)) {
+        if (!o->analytic.empty() && !analytic_3d)
+          throw InputError("--metric-analytic", "",
+                           "'" + o->analytic +
+                               "' is not a 3D analytic metric (on the unit cube: linear, polar1, "
+                               "polar2)");
+        return mesh_geometry(options);
+      }
+      if (analytic_3d)
+        throw InputError("--metric-analytic", "",
+                         "'" + o->analytic + "' is a 3D metric; " + o->domain +
+                             " is a 2D domain (on the unit square: linear2d, polar1-2d, "
+                             "polar2-2d)");
       if (o->surface_only)
         throw InputError(
             "--surface-only", "",
@@ -181,6 +221,7 @@ void add_mesh_command(CLI::App& app, Run& run) {
       if (o->size > 0)
         field = std::make_shared<ConstantSizeField<2>>(MeshParameters<2>::isotropic(o->size));
       if (!o->control.empty()) field = read_size_field<2>(o->control);
+      if (!o->analytic.empty()) field = analytic_metric_2d(o->analytic, o->analytic_scale);
       Boundary2 boundary;
       {
         Progress progress("discretizing the boundary");
@@ -222,6 +263,9 @@ void add_mesh_command(CLI::App& app, Run& run) {
       std::printf("%s: %u vertices, %u triangles, %u boundary sides -> %s\n", o->domain.c_str(),
                   result.mesh.num_verts(), result.mesh.num_cells(), result.mesh.num_facets(),
                   o->output.c_str());
+      if (!o->analytic.empty())
+        print_conformity(("the analytic metric " + o->analytic).c_str(),
+                         metric_conformity(result.mesh, *field), true);
       if (o->timings) {
         times.print(result.mesh.num_cells(), "triangle");
         const Aft2Stats& st = result.stats;

@@ -10,6 +10,7 @@
 #include <aftmesh/remesh/discrete_surface.hpp>
 #include <aftmesh/remesh/geometry3d.hpp>
 #include <aftmesh/remesh/improve3d.hpp>
+#include <aftmesh/remesh/remesh.hpp>
 #include <aftmesh/remesh/surface3d.hpp>
 #include <aftmesh/solver_io/mesh_file.hpp>
 
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "progress.hpp"
+#include "remesh_report.hpp"
 #include "stage_times.hpp"
 
 namespace aftmesh::cli {
@@ -72,6 +74,11 @@ int fill_volume(const ClosedSurface& surface, const SizeField<3>& field,
   std::printf("%s: %u vertices, %u tetrahedra, %u boundary faces -> %s\n", o.surface.c_str(),
               result.mesh.num_verts(), result.mesh.num_cells(), result.mesh.num_facets(),
               o.output.c_str());
+  if (o.analytic) {
+    print_conformity(("the analytic metric " + o.analytic_name).c_str(),
+                     metric_conformity(result.mesh, field), true);
+    times.lap("conformity");
+  }
   if (o.timings) {
     times.print(result.mesh.num_cells(), "tetrahedron");
     const Aft3Stats& st = result.stats;
@@ -97,7 +104,7 @@ namespace {
 // `aftmesh mesh SURFACE --remesh-surface`: the surface remeshed to the size asked for (#9
 // point 3), written alone with --surface-only or filled with tetrahedra.
 int remesh_and_fill(const MeshSurfaceOptions& o) {
-  if (!(o.size > 0) && o.control.empty())
+  if (!(o.size > 0) && o.control.empty() && !o.analytic)
     throw InputError("--remesh-surface", "",
                      "needs --size H or --control FILE: the spacing to remesh the surface to");
   StageTimes times;
@@ -107,8 +114,9 @@ int remesh_and_fill(const MeshSurfaceOptions& o) {
     input = read_surface_mesh(o.surface);
   }
   std::shared_ptr<const SizeField<3>> field =
-      o.size > 0 ? std::make_shared<ConstantSizeField<3>>(MeshParameters<3>::isotropic(o.size))
-                 : size_field_from_json<3>(read_json_file(o.control), o.control);
+      o.analytic   ? o.analytic
+      : o.size > 0 ? std::make_shared<ConstantSizeField<3>>(MeshParameters<3>::isotropic(o.size))
+                   : size_field_from_json<3>(read_json_file(o.control), o.control);
   times.lap("reading");
   Mesh3 triangles;
   ClosedSurface surface;  // checked by remesh_surface
@@ -228,6 +236,7 @@ int mesh_geometry(const MeshSurfaceOptions& o) {
   if (o.size > 0)
     field = std::make_shared<ConstantSizeField<3>>(MeshParameters<3>::isotropic(o.size));
   if (!o.control.empty()) field = size_field_from_json<3>(read_json_file(o.control), o.control);
+  if (o.analytic) field = o.analytic;
   times.lap("reading and checking the geometry");
   Mesh3 triangles;
   ClosedSurface surface;

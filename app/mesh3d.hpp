@@ -1,6 +1,9 @@
 #pragma once
 // aftmesh mesh on a closed boundary triangulation (#8): read and check the surface, make the
 // tetrahedra, check and write them.
+#include <aftmesh/metric/size_field.hpp>
+
+#include <memory>
 #include <string>
 
 namespace aftmesh::cli {
@@ -16,6 +19,10 @@ struct MeshSurfaceOptions {
   // feature angle (degrees).
   bool remesh_surface = false;
   double feature_angle = 30;
+  // --metric-analytic: the size field (instead of --size and --control), whose conformity is
+  // printed at the end.
+  std::shared_ptr<const SizeField<3>> analytic;
+  std::string analytic_name;
 };
 
 int mesh_surface(const MeshSurfaceOptions& options);

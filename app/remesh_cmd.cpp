@@ -33,14 +33,6 @@ struct RemeshCommandOptions {
   bool spline = false;
 };
 
-void print_conformity(const char* against, const MetricConformity& c) {
-  std::printf(
-      "  conformity (%s): %.2f%% of %zu edges of metric length in [1/sqrt2, sqrt2] (min %.3g, "
-      "mean %.3g, max %.3g); quality in the metric mean %.3f, min %.3f (%zu below 0.5)\n",
-      against, 100 * c.in_range_fraction(), c.edges, c.min_length, c.mean_length, c.max_length,
-      c.mean_quality, c.min_quality, c.below_half);
-}
-
 void print_report(const RemeshReport& r, int dim) {
   const char* cells = dim == 2 ? "triangles" : "tetrahedra";
   std::printf("  old: %zu vertices, %zu %s\n", r.old_vertices, r.old_cells, cells);
@@ -214,7 +206,7 @@ int run_remesh(const RemeshCommandOptions& o, SimplexMesh<Dim> mesh) {
     nlohmann::json j = to_json(result.report);
     if (analytic) {
       const MetricConformity exact = metric_conformity(result.mesh, *analytic);
-      print_conformity(("the analytic metric " + o.analytic).c_str(), exact);
+      print_conformity(("the analytic metric " + o.analytic).c_str(), exact, true);
       j["conformity_analytic"] = to_json(exact);
     }
     passes.push_back(std::move(j));

@@ -11,4 +11,8 @@ nlohmann::json to_json(const MetricConformity& c);
 // old/new counts, seconds per stage, improvement counts, conformity, warnings.
 nlohmann::json to_json(const RemeshReport& r);
 
+// The conformity as `aftmesh remesh` and `aftmesh mesh --metric-analytic` print it: the share
+// of edges in range, the lengths, the quality; with `histogram` a line of the lengths' bins.
+void print_conformity(const char* against, const MetricConformity& c, bool histogram = false);
+
 }  // namespace aftmesh::cli

@@ -95,6 +95,9 @@ MetricConformity metric_conformity(const SimplexMesh<Dim>& mesh, const SizeField
   for (const auto& [a, b] : edges) {
     const double l = edge_metric_length<Dim>(mesh.point(a), mesh.point(b), field, &hint);
     if (l >= 1 / std::sqrt(2.0) && l <= std::sqrt(2.0)) ++r.edges_in_range;
+    const auto& bin_edges = MetricConformity::length_bin_edges;
+    ++r.length_bins[std::size_t(std::upper_bound(bin_edges.begin(), bin_edges.end(), l) -
+                                bin_edges.begin())];
     r.min_length = std::min(r.min_length, l);
     r.max_length = std::max(r.max_length, l);
     sum += l;

@@ -165,12 +165,43 @@ TEST(RemeshCmd, RemeshesATetrahedralMeshToAnAnalyticMetric) {
   EXPECT_GT(report[1]["conformity_analytic"]["in_range_fraction"].get<double>(), 0.8);
   EXPECT_GT(report[1]["new"]["cells"].get<int>(), 1000);
 
+  const nlohmann::json& bins = report[1]["conformity_analytic"]["length_histogram"];
+  ASSERT_EQ(bins.size(), 8u);
+  std::size_t binned = 0;
+  for (const auto& b : bins) binned += b["edges"].get<std::size_t>();
+  EXPECT_EQ(binned, report[1]["conformity_analytic"]["edges"].get<std::size_t>());
+
   const std::string never = temp("cube3d-never.h5");
   r = run("remesh " + cube + " --metric-analytic linear2d -o " + never);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_TRUE(one_line(r.err)) << r.err;
   EXPECT_NE(r.err.find("unit square"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(never));
+}
+
+// aftmesh mesh --metric-analytic: a surface is remeshed to the metric first, then filled;
+// the conformity to the metric and its histogram are printed. A 2D name on a surface is refused.
+TEST(RemeshCmd, MeshToAnAnalyticMetric) {
+  const std::string out = temp("cube-analytic.mesh");
+  Result r = run("mesh " AFTMESH_CASES
+                 "/cube/surface.mesh --metric-analytic linear --metric-scale 0.5 -o " +
+                 out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("conformity (the analytic metric linear)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("edge metric lengths: <0.50"), std::string::npos) << r.out;
+  r = run("mesh " AFTMESH_CASES "/cube/surface.mesh --metric-analytic polar1-2d -o " +
+          temp("never.mesh"));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  r = run("mesh " AFTMESH_CASES "/square/domain.json --metric-analytic linear -o " +
+          temp("never.mesh"));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("3D metric"), std::string::npos) << r.err;
+  r = run("mesh " AFTMESH_CASES
+          "/square/domain.json --metric-analytic linear2d --metric-scale 0.5 -o " +
+          temp("square-linear2d.mesh"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("conformity (the analytic metric linear2d)"), std::string::npos) << r.out;
 }
 
 TEST(RemeshCmd, BadInputIsOneLineAndExit2) {

@@ -20,6 +20,7 @@
 #include <aftmesh/remesh/domain2d.hpp>
 #include <aftmesh/remesh/transfer.hpp>
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,11 @@ struct MetricConformity {
   double min_quality = 0, mean_quality = 0;  // mean ratio in the metric (1: unit equilateral)
   std::size_t below_half = 0;                // cells of quality below 0.5
   double in_range_fraction() const { return edges ? double(edges_in_range) / double(edges) : 0; }
+  // The histogram of the edges' metric lengths: length_bins[i] edges of length in
+  // [length_bin_edges[i - 1], length_bin_edges[i]) (from 0, and to infinity for the last).
+  static constexpr std::array<double, 7> length_bin_edges = {0.5,  0.70710678118654752, 0.85, 1,
+                                                             1.18, 1.41421356237309505, 2};
+  std::array<std::size_t, 8> length_bins{};
 };
 
 // The metric length of segment a-b, integrated along it (adaptive Simpson: a panel is halved
