@@ -158,6 +158,12 @@ if(dolfinx_python)
       ${dolfinx_python} ${CMAKE_CURRENT_BINARY_DIR}/dolfinx-boundary-layer)
   set_tests_properties(case.dolfinx_boundary_layer PROPERTIES LABELS app TIMEOUT 900
     SKIP_RETURN_CODE 77)
+  # #10 point 3: the same in 3D (cases/dolfinx-3d), 3 iterations at a small size; the error
+  # against the exact solution must fall from the first to the last.
+  add_test(NAME case.dolfinx_3d
+    COMMAND ${PROJECT_SOURCE_DIR}/cases/dolfinx-3d/run_loop.sh $<TARGET_FILE:aftmesh>
+      ${dolfinx_python} ${CMAKE_CURRENT_BINARY_DIR}/dolfinx-3d)
+  set_tests_properties(case.dolfinx_3d PROPERTIES LABELS app TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()
 
 # CGNS (cgns.hpp): the tests also write files with the raw CGNS API (layouts of other tools),

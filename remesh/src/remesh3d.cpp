@@ -7,6 +7,7 @@
 #include <aftmesh/core/simplex.hpp>
 #include <aftmesh/core/topology.hpp>
 #include <aftmesh/core/validation.hpp>
+#include <aftmesh/metric/mesh_parameters.hpp>
 #include <aftmesh/remesh/aft3d.hpp>
 #include <aftmesh/remesh/discrete_surface.hpp>
 #include <aftmesh/remesh/improve3d.hpp>
@@ -19,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -55,6 +57,23 @@ Mesh3 old_surface(const Mesh3& cells, const Mesh3& old) {
   }
   return surface;
 }
+
+// `field` with its anisotropy limited to `cap`:1, the spacings below the largest over `cap`
+// raised to it (directions kept).
+class AspectLimitedField final : public SizeField<3> {
+ public:
+  AspectLimitedField(const SizeField<3>& field, double cap) : field_(field), cap_(cap) {}
+  Matrix<3> transformation(const Vector<3>& x, Id* hint = nullptr) const override {
+    MeshParameters<3> p = parameters_from_transformation<3>(field_.transformation(x, hint));
+    const double least = p.spacings.maxCoeff() / cap_;
+    for (int k = 0; k < 3; ++k) p.spacings[k] = std::max(p.spacings[k], least);
+    return aftmesh::transformation<3>(p);
+  }
+
+ private:
+  const SizeField<3>& field_;
+  double cap_;
+};
 
 }  // namespace
 
@@ -93,10 +112,48 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
   DiscreteSurfaceOptions surface_options;
   surface_options.feature_angle = o.corner_angle;
   surface_options.limits = o.limits;
-  DiscreteSurfaceStats surface_stats;
+  // The tetrahedra (17.3.14) and their improvement in the metric (#8 point 4).
+  Aft3Options aft;
+  aft.max_tetrahedra = std::size_t(std::min(4 * o.limits.max_triangles, double(1 << 30) - 1));
+  // Departure, for robustness: where the front stalls in the metric (it can on metrics
+  // stretched past about 10:1 whose directions turn fast, such as the polar metrics sampled
+  // on a coarse mesh), the surface and the tetrahedra are made again with the metric's
+  // anisotropy limited, first to 10:1, then to 3:1, by raising its small spacings (a coarser
+  // mesh across the layers, never a larger one); said in the warnings. The first tries give
+  // up after 10 re-frontings: more seldom help (measured: 40 rounds on polar2 take 50 s and
+  // leave as many faces as the first).
+  const std::array<double, 3> caps = {0, 10, 3};  // 0: the metric as it is
+  Aft3Result made;
   ClosedSurface closed;
-  const Mesh3 triangles = remesh_surface(old_surface(cells, old), field, source, surface_options,
-                                         &surface_stats, &closed);
+  Mesh3 triangles;
+  DiscreteSurfaceStats surface_stats;
+  std::shared_ptr<const SizeField<3>> limited;
+  const SizeField<3>* used = &field;
+  std::string first_stall;
+  for (std::size_t k = 0; k < caps.size(); ++k) {
+    if (caps[k] > 0) {
+      limited = std::make_shared<AspectLimitedField>(field, caps[k]);
+      used = limited.get();
+    }
+    surface_stats = {};
+    triangles = remesh_surface(old_surface(cells, old), *used, source, surface_options,
+                               &surface_stats, &closed);
+    report.seconds_boundary += seconds_since(clock);
+    aft.max_refronts = k + 1 < caps.size() ? 10 : Aft3Options{}.max_refronts;
+    made = advance_front_3d(Front3::from(closed), *used, aft);
+    report.seconds_generation += seconds_since(clock);
+    if (made.status == Aft3Result::Status::done) {
+      if (k > 0)
+        report.warnings.push_back("the front stalled in the metric (" + first_stall +
+                                  "); the mesh was made with the metric's anisotropy limited to " +
+                                  std::to_string(int(caps[k])) + ":1 (its small spacings raised)");
+      break;
+    }
+    if (k == 0) first_stall = made.message;
+    if (k + 1 == caps.size())
+      throw WorkError(source + ": " + first_stall + "; with the anisotropy limited to " +
+                      std::to_string(int(caps[k])) + ":1: " + made.message);
+  }
   report.boundary_sides = closed.faces.size();
   report.fixed_points = surface_stats.curves;
   report.patches = surface_stats.patches;
@@ -105,16 +162,9 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
   const SurfaceQuality surface = surface_quality(triangles, field);
   report.surface_in_range = surface.in_band;
   report.surface_min_angle = surface.min_angle;
-  report.seconds_boundary = seconds_since(clock);
-
-  // The tetrahedra (17.3.14) and their improvement in the metric (#8 point 4).
-  Aft3Options aft;
-  aft.max_tetrahedra = std::size_t(std::min(4 * o.limits.max_triangles, double(1 << 30) - 1));
-  Aft3Result made = advance_front_3d(Front3::from(closed), field, aft);
-  if (made.status != Aft3Result::Status::done) throw WorkError(source + ": " + made.message);
-  report.seconds_generation = seconds_since(clock);
+  report.seconds_conformity += seconds_since(clock);
   if (o.improve) {
-    const Improve3Stats improved = improve_mesh_3d(made.mesh, field);
+    const Improve3Stats improved = improve_mesh_3d(made.mesh, *used);
     report.swaps = improved.swaps23 + improved.swaps32 + improved.edge_removals;
     report.moves = improved.moves;
   }
