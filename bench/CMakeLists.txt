@@ -56,3 +56,9 @@ add_executable(aft3d_bench aft3d_bench.cpp)
 target_link_libraries(aft3d_bench PRIVATE aftmesh::remesh CLI11::CLI11)
 target_compile_definitions(aft3d_bench PRIVATE AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
 aftmesh_set_warnings(aft3d_bench)
+
+# The UGAWG analytic metrics on the unit cube: iterated 3D remeshing, conformity, speed (#10).
+add_executable(remesh3d_bench remesh3d_bench.cpp)
+target_link_libraries(remesh3d_bench PRIVATE aftmesh::remesh aftmesh::solver_io CLI11::CLI11)
+target_compile_definitions(remesh3d_bench PRIVATE AFTMESH_CASES="${PROJECT_SOURCE_DIR}/cases")
+aftmesh_set_warnings(remesh3d_bench)
