@@ -75,6 +75,29 @@ class AspectLimitedField final : public SizeField<3> {
   double cap_;
 };
 
+// `field` with every spacing divided by `k` (T multiplied by it).
+class ScaledField final : public SizeField<3> {
+ public:
+  ScaledField(const SizeField<3>& field, double k) : field_(field), k_(k) {}
+  Matrix<3> transformation(const Vector<3>& x, Id* hint = nullptr) const override {
+    return k_ * field_.transformation(x, hint);
+  }
+
+ private:
+  const SizeField<3>& field_;
+  double k_;
+};
+
+// Departure (calibration): the 3D front and the improvement make edges of mean metric length
+// about 1.1, not 1. Measured on the UGAWG linear metric (remesh3d_bench): the front alone
+// gives a mean of 1.12 with 13.8 % of the edges above sqrt 2, and after the improvement the
+// mean is 1.10 with 5.7 % above. The surface and the tetrahedra are therefore made with the
+// spacings divided by 1.1, which gives a mean of 1.00 and 98 % of the edges in
+// [1/sqrt2, sqrt2] instead of 94 %, at about 1.3 times the tetrahedra. The conformity is
+// measured in the metric as given. Tried 1.05 to 1.2: 97.0, 98.1, 97.6 and 95.9 % at 1.05, 1.1,
+// 1.15 and 1.2.
+constexpr double length_calibration = 1.1;
+
 }  // namespace
 
 RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>& located,
@@ -127,12 +150,13 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
   ClosedSurface closed;
   Mesh3 triangles;
   DiscreteSurfaceStats surface_stats;
+  const ScaledField calibrated(field, length_calibration);
   std::shared_ptr<const SizeField<3>> limited;
-  const SizeField<3>* used = &field;
+  const SizeField<3>* used = &calibrated;
   std::string first_stall;
   for (std::size_t k = 0; k < caps.size(); ++k) {
     if (caps[k] > 0) {
-      limited = std::make_shared<AspectLimitedField>(field, caps[k]);
+      limited = std::make_shared<AspectLimitedField>(calibrated, caps[k]);
       used = limited.get();
     }
     surface_stats = {};

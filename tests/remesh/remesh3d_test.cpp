@@ -109,10 +109,11 @@ TEST(Remesh3, FollowsTheLinearAnalyticMetric) {
     ASSERT_TRUE(check_mesh(mesh).ok());
     c = metric_conformity(mesh, *field);
   }
-  // Measured: 92.2% in range, mean 0.869, minimum 0.461 (4406 tetrahedra).
-  EXPECT_GE(c.in_range_fraction(), 0.9);
+  // Measured: 95.4% in range, mean 0.871, minimum 0.535 (92.2%, 0.869, 0.461 before the
+  // sizes were calibrated, remesh3d.cpp).
+  EXPECT_GE(c.in_range_fraction(), 0.94);
   EXPECT_GE(c.mean_quality, 0.85);
-  EXPECT_GT(c.min_quality, 0.3);
+  EXPECT_GT(c.min_quality, 0.4);
   EXPECT_GT(mesh.num_cells(), 3000u);
 }
 
