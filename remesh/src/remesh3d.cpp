@@ -141,11 +141,11 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
   // Departure, for robustness: where the front stalls in the metric (it can on metrics
   // stretched past about 10:1 whose directions turn fast, such as the polar metrics sampled
   // on a coarse mesh), the surface and the tetrahedra are made again with the metric's
-  // anisotropy limited, first to 10:1, then to 3:1, by raising its small spacings (a coarser
-  // mesh across the layers, never a larger one); said in the warnings. The first tries give
+  // anisotropy limited, first to 10:1, then to 3:1, then to none, by raising its small spacings (a
+  // coarser mesh across the layers, never a larger one); said in the warnings. The first tries give
   // up after 10 re-frontings: more seldom help (measured: 40 rounds on polar2 take 50 s and
   // leave as many faces as the first).
-  const std::array<double, 3> caps = {0, 10, 3};  // 0: the metric as it is
+  const std::array<double, 4> caps = {0, 10, 3, 1};  // 0: the metric as it is
   Aft3Result made;
   ClosedSurface closed;
   Mesh3 triangles;
