@@ -128,7 +128,7 @@ int main(int argc, char** argv) {
           "%.3f  length [%.3f, %.3f]  %.1f s%s\n",
           k.metric.c_str(), pass + 1, unsigned(mesh.num_verts()), unsigned(mesh.num_cells()),
           100 * c.in_range_fraction(), c.mean_quality, c.min_quality, c.min_length, c.max_length,
-          bench::wall_seconds() - p0, limited ? "  (anisotropy limited: the front stalled)" : "");
+          bench::wall_seconds() - p0, limited ? "  (made again: the front stalled)" : "");
       print_times(r.report);
     }
     rows.push_back({&k, c, std::size_t(mesh.num_verts()), std::size_t(mesh.num_cells()),

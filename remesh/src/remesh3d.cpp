@@ -139,44 +139,59 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
   Aft3Options aft;
   aft.max_tetrahedra = std::size_t(std::min(4 * o.limits.max_triangles, double(1 << 30) - 1));
   // Departure, for robustness: where the front stalls in the metric (it can on metrics
-  // stretched past about 10:1 whose directions turn fast, such as the polar metrics sampled
-  // on a coarse mesh), the surface and the tetrahedra are made again with the metric's
-  // anisotropy limited, first to 10:1, then to 3:1, then to none, by raising its small spacings (a
-  // coarser mesh across the layers, never a larger one); said in the warnings. The first tries give
-  // up after 10 re-frontings: more seldom help (measured: 40 rounds on polar2 take 50 s and
-  // leave as many faces as the first).
-  const std::array<double, 4> caps = {0, 10, 3, 1};  // 0: the metric as it is
+  // stretched past about 10:1, more often where their directions turn fast, such as the polar
+  // metrics sampled on a coarse mesh), the surface and the tetrahedra are made again. First
+  // with the spacings divided by 1.05 instead of 1.1, the same metric on other points: whether
+  // a run stalls depends on the points, and on linear this retry mostly gets through. Then
+  // with the anisotropy limited to 10:1, to 3:1 and to none, by raising the small spacings (a
+  // coarser mesh across the layers, never a larger one). Each retry is said in the warnings.
+  // The tries before the last give up after 10 re-frontings: more seldom help (measured: 40
+  // rounds on polar2 take 50 s and leave as many faces as the first).
+  struct Attempt {
+    double divisor, cap;  // cap 0: the anisotropy as it is
+  };
+  const std::array<Attempt, 5> attempts = {{{length_calibration, 0},
+                                            {1.05, 0},
+                                            {length_calibration, 10},
+                                            {length_calibration, 3},
+                                            {length_calibration, 1}}};
   Aft3Result made;
   ClosedSurface closed;
   Mesh3 triangles;
   DiscreteSurfaceStats surface_stats;
-  const ScaledField calibrated(field, length_calibration);
-  std::shared_ptr<const SizeField<3>> limited;
-  const SizeField<3>* used = &calibrated;
+  std::shared_ptr<const SizeField<3>> scaled, limited;
+  const SizeField<3>* used = nullptr;
   std::string first_stall;
-  for (std::size_t k = 0; k < caps.size(); ++k) {
-    if (caps[k] > 0) {
-      limited = std::make_shared<AspectLimitedField>(calibrated, caps[k]);
+  for (std::size_t k = 0; k < attempts.size(); ++k) {
+    const Attempt& at = attempts[k];
+    limited.reset();  // it refers to the scaled field of the try before
+    scaled = std::make_shared<ScaledField>(field, at.divisor);
+    used = scaled.get();
+    if (at.cap > 0) {
+      limited = std::make_shared<AspectLimitedField>(*scaled, at.cap);
       used = limited.get();
     }
     surface_stats = {};
     triangles = remesh_surface(old_surface(cells, old), *used, source, surface_options,
                                &surface_stats, &closed);
     report.seconds_boundary += seconds_since(clock);
-    aft.max_refronts = k + 1 < caps.size() ? 10 : Aft3Options{}.max_refronts;
+    aft.max_refronts = k + 1 < attempts.size() ? 10 : Aft3Options{}.max_refronts;
     made = advance_front_3d(Front3::from(closed), *used, aft);
     report.seconds_generation += seconds_since(clock);
+    const std::string how = at.cap > 0
+                                ? "with the metric's anisotropy limited to " +
+                                      std::to_string(int(at.cap)) + ":1 (its small spacings raised)"
+                                : "with the spacings divided by " + format_count(at.divisor) +
+                                      " instead of " + format_count(length_calibration);
     if (made.status == Aft3Result::Status::done) {
       if (k > 0)
         report.warnings.push_back("the front stalled in the metric (" + first_stall +
-                                  "); the mesh was made with the metric's anisotropy limited to " +
-                                  std::to_string(int(caps[k])) + ":1 (its small spacings raised)");
+                                  "); the mesh was made again " + how);
       break;
     }
     if (k == 0) first_stall = made.message;
-    if (k + 1 == caps.size())
-      throw WorkError(source + ": " + first_stall + "; with the anisotropy limited to " +
-                      std::to_string(int(caps[k])) + ":1: " + made.message);
+    if (k + 1 == attempts.size())
+      throw WorkError(source + ": " + first_stall + "; made again " + how + ": " + made.message);
   }
   report.boundary_sides = closed.faces.size();
   report.fixed_points = surface_stats.curves;
@@ -188,7 +203,11 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
   report.surface_min_angle = surface.min_angle;
   report.seconds_conformity += seconds_since(clock);
   if (o.improve) {
-    const Improve3Stats improved = improve_mesh_3d(made.mesh, *used);
+    // Swaps tried from every cell below 0.9 (not 0.7): on linear they put 98.5 % of the edges
+    // in range instead of 98.1 % (one pass of remesh3d_bench's; 0.95 and 1 gain nothing more).
+    Improve3Options improve;
+    improve.swap_below = 0.9;
+    const Improve3Stats improved = improve_mesh_3d(made.mesh, *used, improve);
     report.swaps = improved.swaps23 + improved.swaps32 + improved.edge_removals;
     report.moves = improved.moves;
   }
