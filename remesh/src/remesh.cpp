@@ -27,6 +27,39 @@ SimplexMesh<Dim> without_metric_fields(const SimplexMesh<Dim>& old) {
 }  // namespace
 
 template <int Dim>
+void detail::finish_remesh(const SimplexMesh<Dim>& old, const BackgroundMesh<Dim>& located,
+                           const SizeField<Dim>& field, const RemeshOptions& o,
+                           const std::string& source, std::chrono::steady_clock::time_point& clock,
+                           RemeshReport& report, SimplexMesh<Dim>& mesh) {
+  // Cell markers (regions): the old cell that holds each new centroid.
+  if (!old.cell_marker.empty()) {
+    Id hint = no_id;
+    mesh.cell_marker.assign(mesh.num_cells(), 0);
+    for (Id c = 0; c < mesh.num_cells(); ++c) {
+      Vector<Dim> centroid = Vector<Dim>::Zero();
+      for (Id v : mesh.cell(c)) centroid += mesh.point(v) / double(Dim + 1);
+      mesh.cell_marker[c] =
+          old.cell_marker[located.original_cell(located.locate(centroid, &hint).cell)];
+    }
+  }
+  transfer_fields<Dim>(old, located, mesh, o.transfer, o.fields, source);
+  if (o.metric_fields) {
+    std::vector<Matrix<Dim>> metric(mesh.num_verts());
+    Id hint = no_id;
+    for (Id v = 0; v < mesh.num_verts(); ++v) {
+      const Matrix<Dim> t = field.transformation(mesh.point(v), &hint);
+      metric[v] = t.transpose() * t;
+    }
+    set_metric_fields(mesh, metric);
+  }
+  report.seconds_transfer = seconds_since(clock);
+  report.conformity = metric_conformity(mesh, field);
+  report.seconds_conformity = seconds_since(clock);
+  report.new_vertices = mesh.num_verts();
+  report.new_cells = mesh.num_cells();
+}
+
+template <int Dim>
 RemeshResult<Dim> remesh(const SimplexMesh<Dim>& old, const SizeField<Dim>& field,
                          const RemeshOptions& o, const std::string& source) {
   auto clock = std::chrono::steady_clock::now();
@@ -69,14 +102,17 @@ RemeshResult<Dim> adapt_to_solution(const SimplexMesh<Dim>& old,
   return out;
 }
 
-#define AFTMESH_REMESH(D)                                                                  \
-  template RemeshResult<D> remesh<D>(const SimplexMesh<D>&, const SizeField<D>&,           \
-                                     const RemeshOptions&, const std::string&);            \
-  template RemeshResult<D> remesh<D>(const SimplexMesh<D>&, const std::vector<Matrix<D>>&, \
-                                     const RemeshOptions&, const std::string&);            \
-  template RemeshResult<D> adapt_to_solution<D>(                                           \
-      const SimplexMesh<D>&, const SolutionMetricOptions&, const RemeshOptions&,           \
-      const std::string&, SolutionMetricReport*);
+#define AFTMESH_REMESH(D)                                                                         \
+  template RemeshResult<D> remesh<D>(const SimplexMesh<D>&, const SizeField<D>&,                  \
+                                     const RemeshOptions&, const std::string&);                   \
+  template RemeshResult<D> remesh<D>(const SimplexMesh<D>&, const std::vector<Matrix<D>>&,        \
+                                     const RemeshOptions&, const std::string&);                   \
+  template RemeshResult<D> adapt_to_solution<D>(                                                  \
+      const SimplexMesh<D>&, const SolutionMetricOptions&, const RemeshOptions&,                  \
+      const std::string&, SolutionMetricReport*);                                                 \
+  template void detail::finish_remesh<D>(                                                         \
+      const SimplexMesh<D>&, const BackgroundMesh<D>&, const SizeField<D>&, const RemeshOptions&, \
+      const std::string&, std::chrono::steady_clock::time_point&, RemeshReport&, SimplexMesh<D>&);
 AFTMESH_REMESH(2)
 AFTMESH_REMESH(3)
 #undef AFTMESH_REMESH

@@ -135,32 +135,7 @@ RemeshResult<2> remesh_in(const Mesh2& old, const BackgroundMesh<2>& located,
   if (!checked.ok())
     throw WorkError(source + ": the remeshed mesh is invalid: " + checked.problems.front());
 
-  // Cell markers (regions): the old cell that holds each new centroid.
-  if (!old.cell_marker.empty()) {
-    Id hint = no_id;
-    mesh.cell_marker.assign(mesh.num_cells(), 0);
-    for (Id c = 0; c < mesh.num_cells(); ++c) {
-      Vector<2> centroid = Vector<2>::Zero();
-      for (Id v : mesh.cell(c)) centroid += mesh.point(v) / 3.0;
-      mesh.cell_marker[c] =
-          old.cell_marker[located.original_cell(located.locate(centroid, &hint).cell)];
-    }
-  }
-  transfer_fields<2>(old, located, mesh, o.transfer, o.fields, source);
-  if (o.metric_fields) {
-    std::vector<Matrix<2>> metric(mesh.num_verts());
-    Id hint = no_id;
-    for (Id v = 0; v < mesh.num_verts(); ++v) {
-      const Matrix<2> t = field.transformation(mesh.point(v), &hint);
-      metric[v] = t.transpose() * t;
-    }
-    set_metric_fields(mesh, metric);
-  }
-  report.seconds_transfer = seconds_since(clock);
-  report.conformity = metric_conformity(mesh, field);
-  report.seconds_conformity = seconds_since(clock);
-  report.new_vertices = mesh.num_verts();
-  report.new_cells = mesh.num_cells();
+  detail::finish_remesh<2>(old, located, field, o, source, clock, report, mesh);
   out.report = std::move(report);
   return out;
 }

@@ -162,6 +162,7 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
   std::shared_ptr<const SizeField<3>> scaled, limited;
   const SizeField<3>* used = nullptr;
   std::string first_stall;
+  const Mesh3 boundary = old_surface(cells, old);
   for (std::size_t k = 0; k < attempts.size(); ++k) {
     const Attempt& at = attempts[k];
     limited.reset();  // it refers to the scaled field of the try before
@@ -172,8 +173,7 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
       used = limited.get();
     }
     surface_stats = {};
-    triangles = remesh_surface(old_surface(cells, old), *used, source, surface_options,
-                               &surface_stats, &closed);
+    triangles = remesh_surface(boundary, *used, source, surface_options, &surface_stats, &closed);
     report.seconds_boundary += seconds_since(clock);
     aft.max_refronts = k + 1 < attempts.size() ? 10 : Aft3Options{}.max_refronts;
     made = advance_front_3d(Front3::from(closed), *used, aft);
@@ -223,32 +223,7 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
   if (!checked.ok())
     throw WorkError(source + ": the remeshed mesh is invalid: " + checked.problems.front());
 
-  // Cell markers (regions): the old cell that holds each new centroid.
-  if (!old.cell_marker.empty()) {
-    hint = no_id;
-    mesh.cell_marker.assign(mesh.num_cells(), 0);
-    for (Id c = 0; c < mesh.num_cells(); ++c) {
-      Vector<3> centroid = Vector<3>::Zero();
-      for (Id v : mesh.cell(c)) centroid += mesh.point(v) / 4.0;
-      mesh.cell_marker[c] =
-          old.cell_marker[located.original_cell(located.locate(centroid, &hint).cell)];
-    }
-  }
-  transfer_fields<3>(old, located, mesh, o.transfer, o.fields, source);
-  if (o.metric_fields) {
-    std::vector<Matrix<3>> metric(mesh.num_verts());
-    hint = no_id;
-    for (Id v = 0; v < mesh.num_verts(); ++v) {
-      const Matrix<3> t = field.transformation(mesh.point(v), &hint);
-      metric[v] = t.transpose() * t;
-    }
-    set_metric_fields(mesh, metric);
-  }
-  report.seconds_transfer = seconds_since(clock);
-  report.conformity = metric_conformity(mesh, field);
-  report.seconds_conformity = seconds_since(clock);
-  report.new_vertices = mesh.num_verts();
-  report.new_cells = mesh.num_cells();
+  detail::finish_remesh<3>(old, located, field, o, source, clock, report, mesh);
   out.report = std::move(report);
   return out;
 }
