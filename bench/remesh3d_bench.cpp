@@ -7,6 +7,7 @@
 // divided by 1, 2 and 3 (about 3.4e4, 2.8e5 and 9.3e5 tetrahedra), by stage.
 //
 //   build/release/bench/remesh3d_bench [--passes 3] [--only linear] [--start 0.1] [--speed]
+#include <aftmesh/core/topology.hpp>
 #include <aftmesh/core/validation.hpp>
 #include <aftmesh/remesh/aft3d.hpp>
 #include <aftmesh/remesh/improve3d.hpp>
@@ -15,9 +16,12 @@
 #include <aftmesh/solver_io/mesh_file.hpp>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <memory>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bench_support.hpp"
@@ -50,6 +54,25 @@ std::vector<Matrix<3>> sampled(const Mesh3& mesh, const SizeField<3>& field) {
     metric[v] = t.transpose() * t;
   }
   return metric;
+}
+
+// Where the edges off [1/sqrt2, sqrt2] are: on the boundary (sides of boundary facets) or
+// inside, short or long.
+void print_misses(const Mesh3& mesh, const SizeField<3>& field) {
+  std::set<std::pair<Id, Id>> boundary;
+  for (Id f = 0; f < mesh.num_facets(); ++f) {
+    const auto v = mesh.facet(f);
+    for (int k = 0; k < 3; ++k) boundary.insert(std::minmax(v[k], v[(k + 1) % 3]));
+  }
+  std::size_t counts[2][2] = {};  // [boundary][long]
+  Id hint = no_id;
+  for (const auto& [a, b] : mesh_edges(mesh)) {
+    const double l = edge_metric_length<3>(mesh.point(a), mesh.point(b), field, &hint);
+    if (l >= 1 / std::sqrt(2.0) && l <= std::sqrt(2.0)) continue;
+    ++counts[boundary.count(std::minmax(a, b))][l > 1];
+  }
+  std::printf("    off range: inside %zu short, %zu long; on the boundary %zu short, %zu long\n",
+              counts[0][0], counts[0][1], counts[1][0], counts[1][1]);
 }
 
 void print_times(const RemeshReport& r) {
@@ -130,6 +153,8 @@ int main(int argc, char** argv) {
           100 * c.in_range_fraction(), c.mean_quality, c.min_quality, c.min_length, c.max_length,
           bench::wall_seconds() - p0, limited ? "  (made again: the front stalled)" : "");
       print_times(r.report);
+      print_misses(mesh, *field);
+      for (const std::string& w : r.report.warnings) std::printf("    warning: %s\n", w.c_str());
     }
     rows.push_back({&k, c, std::size_t(mesh.num_verts()), std::size_t(mesh.num_cells()),
                     bench::wall_seconds() - t0, limited});

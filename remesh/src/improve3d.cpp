@@ -34,6 +34,13 @@ constexpr auto& facet_of = SimplexNumbering<3>::facet;
 constexpr double infinity = std::numeric_limits<double>::infinity();
 constexpr int max_ring = 7;
 constexpr double wake_gain = 3e-3;
+// Edge operations: the largest ring split; the smallest quality a split may make, and the
+// smallest a split or a collapse may make relative to the smallest of the cells it replaces
+// (measured on the UGAWG linear metric, remesh3d_bench: without the relative floor on splits,
+// 98.2-98.5 % in range; with it, 98.7 %).
+constexpr int max_split_ring = 32;
+constexpr double split_floor = 1e-3;
+constexpr double relative_floor = 0.5;
 
 // x^(1/3) for x >= 0, to a few units in the last place: Kahan's bit estimate (within 4%)
 // and two of Halley's iterations (each cubes the error). std::cbrt took a fifth of the time.
@@ -89,12 +96,19 @@ class Improver {
     mark_fixed();
     dirty_.assign(m_.num_verts(), 1);
     changed_.assign(m_.num_verts(), 1);
+    dead_.assign(m_.num_verts(), 0);
   }
 
   Improve3Stats run() {
     summarize(stats_.min_quality_before, stats_.mean_quality_before);
+    const bool edges = o_.split_above > 0 || o_.collapse_below > 0;
+    if (edges) {
+      m_.vert_fields.clear();
+      m_.vert_global_id.clear();
+    }
     for (int pass = 0; pass < o_.passes; ++pass) {
       std::size_t changes = 0;
+      if (edges) changes += edge_round();
       if (o_.swaps) changes += swap_round();
       if (o_.smoothing) changes += smooth_round();
       ++stats_.passes;
@@ -102,6 +116,7 @@ class Improver {
     }
     if (o_.swaps) swap_round();
     compact();
+    compact_vertices();
     summarize(stats_.min_quality_after, stats_.mean_quality_after);
     return stats_;
   }
@@ -193,13 +208,14 @@ class Improver {
   // the same cavity), the neighbours kept up to date: each face of a made cell is either an
   // outer face of the cavity (its cell beyond now sees the made cell) or shared by two made
   // cells. Returns the ids of the made cells in `ids`.
+  struct Outer {
+    std::array<Id, 3> key;
+    Id beyond;
+  };
+  std::vector<Outer> outer_;
   void replace(const Plan& plan, std::vector<Id>& ids) {
-    struct Outer {
-      std::array<Id, 3> key;
-      Id beyond;
-    };
-    std::array<Outer, 2 * max_ring + 2> outer;
-    int outers = 0;
+    std::vector<Outer>& outer = outer_;
+    outer.clear();
     auto in_old = [&](Id c) {
       return std::find(plan.old.begin(), plan.old.end(), c) != plan.old.end();
     };
@@ -208,8 +224,7 @@ class Improver {
         const Id beyond = n_[4 * std::size_t(c) + i];
         if (beyond != no_id && in_old(beyond)) continue;
         const Id* v = &m_.cell2vert[4 * std::size_t(c)];
-        assert(outers < int(outer.size()));
-        outer[outers++] = {sorted(v[facet_of[i][0]], v[facet_of[i][1]], v[facet_of[i][2]]), beyond};
+        outer.push_back({sorted(v[facet_of[i][0]], v[facet_of[i][1]], v[facet_of[i][2]]), beyond});
       }
     const int marker = m_.marker_of_cell(plan.old[0]);
     ids.clear();
@@ -233,7 +248,7 @@ class Improver {
         Id& across = n_[4 * std::size_t(ids[j]) + i];
         across = no_id;
         bool found = false;
-        for (int k = 0; k < outers && !found; ++k)
+        for (std::size_t k = 0; k < outer.size() && !found; ++k)
           if (outer[k].key == key) {
             found = true;
             across = outer[k].beyond;
@@ -263,7 +278,8 @@ class Improver {
   // The tetrahedra around the edge (a, b) of cell c: ring_cells_[i] = (a, b, ring_[i],
   // ring_[i+1]) positively oriented (indices modulo the ring's size). False when the edge is
   // on the boundary, touches another region or has more than max_ring_size cells around it.
-  bool edge_ring(Id c, Id a, Id b) {
+  bool edge_ring(Id c, Id a, Id b) { return edge_ring(c, a, b, o_.max_ring_size); }
+  bool edge_ring(Id c, Id a, Id b, int limit) {
     ring_.clear();
     ring_cells_.clear();
     const int ia = local(c, a), ib = local(c, b);
@@ -282,7 +298,7 @@ class Improver {
     for (;;) {
       ring_.push_back(pi);
       ring_cells_.push_back(at);
-      if (int(ring_.size()) > o_.max_ring_size) return false;
+      if (int(ring_.size()) > limit) return false;
       // The next cell shares the face (a, b, pj), the one opposite pi.
       const Id next = n_[4 * std::size_t(at) + local(at, pi)];
       if (next == no_id || m_.marker_of_cell(next) != marker) return false;
@@ -452,6 +468,284 @@ class Improver {
         }
     }
     return made;
+  }
+
+  // --- Edge operations in the metric (split_above, collapse_below) -----------------------
+  //
+  // Departure from the chapter, for remeshing to a metric the front could not follow (see
+  // remesh3d.cpp): the local operators of the cavity-based adaptation codes (Mmg, Feflo.a)
+  // on interior edges. The front places points itself and never needs them on metrics it
+  // meshes; they repair where it was run on a limited metric or left edges off the unit.
+
+  std::vector<char> dead_;  // vertices removed by a collapse
+  std::vector<Mat> tv_;     // T at each vertex, for the edge lengths of a round
+
+  Id add_vertex(const Vec& x) {
+    const Id v = m_.add_vertex(x);
+    where_.push_back(no_id);
+    fixed_.push_back(0);
+    dirty_.push_back(1);
+    changed_.push_back(1);
+    dead_.push_back(0);
+    tv_.push_back(field_.transformation(x, &where_.back()));
+    return v;
+  }
+  void drop_last_vertex() {
+    m_.coords.resize(m_.coords.size() - 3);
+    where_.pop_back();
+    fixed_.pop_back();
+    dirty_.pop_back();
+    changed_.pop_back();
+    dead_.pop_back();
+    tv_.pop_back();
+  }
+
+  // The metric length of a-b by Simpson's rule: T at the ends (tv_) and at the midpoint.
+  double edge_length(Id a, Id b) {
+    const Vec e = m_.point(b) - m_.point(a);
+    const Mat mid = field_.transformation(0.5 * (m_.point(a) + m_.point(b)), &where_[a]);
+    return ((tv_[a] * e).norm() + 4 * (mid * e).norm() + (tv_[b] * e).norm()) / 6;
+  }
+
+  struct Edge {
+    double length;
+    Id a, b, c;  // a < b, c a cell around it
+  };
+  // The edges whose metric length is above `above` (longest first; none when 0), then those
+  // below `below` (shortest first), each with a cell around it; T at every vertex into tv_.
+  // Boundary edges are among them: the split's ring walk and the collapse's free end
+  // reject them.
+  std::vector<Edge> edges_beyond(double above, double below) {
+    tv_.resize(m_.num_verts());
+    for (Id v = 0; v < m_.num_verts(); ++v)
+      if (!dead_[v]) tv_[v] = field_.transformation(m_.point(v), &where_[v]);
+    std::vector<Edge> all;
+    for (Id c = 0; c < Id(q_.size()); ++c) {
+      if (removed_[c]) continue;
+      const Tet t = cell(c);
+      for (int x = 0; x < 4; ++x)
+        for (int y = x + 1; y < 4; ++y)
+          all.push_back({0, std::min(t[x], t[y]), std::max(t[x], t[y]), c});
+    }
+    std::sort(all.begin(), all.end(), [](const Edge& e, const Edge& f) {
+      return e.a != f.a ? e.a < f.a : e.b != f.b ? e.b < f.b : e.c < f.c;
+    });
+    std::vector<Edge> out;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (i > 0 && all[i].a == all[i - 1].a && all[i].b == all[i - 1].b) continue;
+      Edge e = all[i];
+      e.length = edge_length(e.a, e.b);
+      if ((above > 0 && e.length > above) || e.length < below) out.push_back(e);
+    }
+    std::sort(out.begin(), out.end(), [&](const Edge& e, const Edge& f) {
+      const bool le = e.length > above && above > 0, lf = f.length > above && above > 0;
+      if (le != lf) return le;  // the long ones first, then the short
+      if (e.length != f.length) return le ? e.length > f.length : e.length < f.length;
+      return e.a != f.a ? e.a < f.a : e.b < f.b;
+    });
+    return out;
+  }
+
+  bool holds(Id c, Id a, Id b) const {
+    if (removed_[c]) return false;
+    const Tet t = cell(c);
+    return std::find(t.begin(), t.end(), a) != t.end() &&
+           std::find(t.begin(), t.end(), b) != t.end();
+  }
+
+  // Splits the interior edge a-b of cell c at its midpoint: each (a, b, p_i, p_i+1) around it
+  // becomes (a, m, p_i, p_i+1) and (m, b, p_i, p_i+1). Made when every new cell is positive
+  // (exact) and of quality above `floor`.
+  bool split(Id c, Id a, Id b, double floor, std::vector<Id>& ids) {
+    if (!edge_ring(c, a, b, max_split_ring)) return false;
+    double old_worst = infinity;
+    for (Id r : ring_cells_) old_worst = std::min(old_worst, q_[r]);
+    floor = std::max(floor, relative_floor * old_worst);
+    const Id m = add_vertex(0.5 * (m_.point(a) + m_.point(b)));
+    plan_.old.assign(ring_cells_.begin(), ring_cells_.end());
+    plan_.made.clear();
+    plan_.made_quality.clear();
+    plan_.quality = infinity;
+    const std::size_t n = ring_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Id pi = ring_[i], pj = ring_[(i + 1) % n];
+      for (const Tet& u : {Tet{a, m, pi, pj}, Tet{m, b, pi, pj}}) {
+        const double qu = quality(u);
+        if (!(qu > floor) || !positive(u)) {
+          drop_last_vertex();
+          return false;
+        }
+        plan_.made.push_back(u);
+        plan_.made_quality.push_back(qu);
+        plan_.quality = std::min(plan_.quality, qu);
+      }
+    }
+    replace(plan_, ids);
+    return true;
+  }
+
+  // The cells around v, walking from c across the faces through v, into `star`.
+  void star_of(Id v, Id c, std::vector<Id>& star) {
+    star.assign(1, c);
+    for (std::size_t i = 0; i < star.size(); ++i) {
+      const Id d = star[i];
+      const int l = local(d, v);
+      for (int f = 0; f < 4; ++f) {
+        if (f == l) continue;  // the face opposite v does not hold it
+        const Id e = n_[4 * std::size_t(d) + f];
+        if (e != no_id && std::find(star.begin(), star.end(), e) == star.end()) star.push_back(e);
+      }
+    }
+  }
+
+  // Whether plan.made fills the cavity of plan.old face to face: each face of a made cell is
+  // an outer face of the cavity, or the face of exactly one other made cell, and each outer
+  // face is that of exactly one made cell.
+  std::vector<std::array<Id, 3>> faces_, outer_faces_;
+  bool closes(const Plan& plan) {
+    outer_faces_.clear();
+    for (Id c : plan.old)
+      for (int i = 0; i < 4; ++i) {
+        const Id beyond = n_[4 * std::size_t(c) + i];
+        if (beyond != no_id &&
+            std::find(plan.old.begin(), plan.old.end(), beyond) != plan.old.end())
+          continue;
+        const Id* v = &m_.cell2vert[4 * std::size_t(c)];
+        outer_faces_.push_back(sorted(v[facet_of[i][0]], v[facet_of[i][1]], v[facet_of[i][2]]));
+      }
+    faces_.clear();
+    for (const Tet& t : plan.made)
+      for (int i = 0; i < 4; ++i)
+        faces_.push_back(sorted(t[facet_of[i][0]], t[facet_of[i][1]], t[facet_of[i][2]]));
+    std::sort(outer_faces_.begin(), outer_faces_.end());
+    std::sort(faces_.begin(), faces_.end());
+    if (std::adjacent_find(outer_faces_.begin(), outer_faces_.end()) != outer_faces_.end())
+      return false;
+    std::size_t i = 0;
+    while (i < faces_.size()) {
+      std::size_t j = i;
+      while (j < faces_.size() && faces_[j] == faces_[i]) ++j;
+      const bool outer = std::binary_search(outer_faces_.begin(), outer_faces_.end(), faces_[i]);
+      if (j - i != (outer ? 1u : 2u)) return false;
+      i = j;
+    }
+    // Every outer face is met: made faces matched to outer ones, counted.
+    std::size_t met = 0;
+    for (const auto& f : outer_faces_) met += std::binary_search(faces_.begin(), faces_.end(), f);
+    return met == outer_faces_.size();
+  }
+
+  // Collapses the free vertex a onto b (a-b an edge of cell c): the cells around the edge go,
+  // the others around a take b in a's place. Made when the link condition holds (the common
+  // neighbours of a and b are the vertices around the edge, and no face b-x-y it makes has x,
+  // y around the edge but apart), every cell made is positive (exact) and of quality above
+  // `floor` times the smallest it replaces, and no edge it makes is longer than `longest`.
+  std::vector<Id> star_a_, star_b_, near_a_, near_b_;
+  bool collapse(Id c, Id a, Id b, double floor, double longest, std::vector<Id>& ids) {
+    if (fixed_[a]) return false;
+    star_of(a, c, star_a_);
+    star_of(b, c, star_b_);
+    if (star_a_.size() > 4 * max_split_ring) return false;
+    auto vertices = [&](const std::vector<Id>& star, Id self, std::vector<Id>& out) {
+      out.clear();
+      for (Id d : star)
+        for (Id w : cell(d))
+          if (w != self) out.push_back(w);
+      std::sort(out.begin(), out.end());
+      out.erase(std::unique(out.begin(), out.end()), out.end());
+    };
+    vertices(star_a_, a, near_a_);
+    vertices(star_b_, b, near_b_);
+    // Around the edge: the vertices of the cells holding both, and their pairs (p_i, p_i+1).
+    ring_.clear();
+    std::vector<std::pair<Id, Id>> pairs;
+    for (Id d : star_a_) {
+      const Tet t = cell(d);
+      if (std::find(t.begin(), t.end(), b) == t.end()) continue;
+      Id x = no_id, y = no_id;
+      for (Id w : t)
+        if (w != a && w != b) (x == no_id ? x : y) = w;
+      pairs.push_back(std::minmax(x, y));
+      ring_.push_back(x);
+      ring_.push_back(y);
+    }
+    std::sort(ring_.begin(), ring_.end());
+    ring_.erase(std::unique(ring_.begin(), ring_.end()), ring_.end());
+    for (Id w : near_a_)
+      if (w != b && std::binary_search(near_b_.begin(), near_b_.end(), w) &&
+          !std::binary_search(ring_.begin(), ring_.end(), w))
+        return false;
+    double old_worst = infinity;
+    for (Id d : star_a_) old_worst = std::min(old_worst, q_[d]);
+    plan_.old.assign(star_a_.begin(), star_a_.end());
+    plan_.made.clear();
+    plan_.made_quality.clear();
+    plan_.quality = infinity;
+    for (Id d : star_a_) {
+      Tet t = cell(d);
+      if (std::find(t.begin(), t.end(), b) != t.end()) continue;
+      std::replace(t.begin(), t.end(), a, b);
+      for (Id x : t)
+        for (Id y : t) {
+          if (x == b || y == b || !(x < y)) continue;
+          if (std::binary_search(ring_.begin(), ring_.end(), x) &&
+              std::binary_search(ring_.begin(), ring_.end(), y) &&
+              std::find(pairs.begin(), pairs.end(), std::pair<Id, Id>(x, y)) == pairs.end())
+            return false;
+        }
+      const double qu = quality(t);
+      if (!(qu > floor * old_worst)) return false;
+      plan_.made.push_back(t);
+      plan_.made_quality.push_back(qu);
+      plan_.quality = std::min(plan_.quality, qu);
+    }
+    for (Id w : near_a_)
+      if (w != b && !std::binary_search(near_b_.begin(), near_b_.end(), w) &&
+          edge_length(b, w) > longest)
+        return false;
+    for (const Tet& u : plan_.made)
+      if (!positive(u)) return false;
+    if (!closes(plan_)) return false;
+    replace(plan_, ids);
+    dead_[a] = 1;
+    return true;
+  }
+
+  // One round of splits (longest first) and collapses (shortest first) of the edges off
+  // [collapse_below, split_above]; an edge whose cell changed since the list was made waits
+  // for the next round. Returns the operations made.
+  std::size_t edge_round() {
+    const double above = o_.split_above, below = o_.collapse_below;
+    const double longest = above > 0 ? above : std::sqrt(2.0);
+    std::vector<Id> ids;
+    std::size_t made = 0;
+    for (const Edge& e : edges_beyond(above, below)) {
+      if (!holds(e.c, e.a, e.b) || dead_[e.a] || dead_[e.b]) continue;
+      if (above > 0 && e.length > above) {
+        if (split(e.c, e.a, e.b, split_floor, ids)) ++made, ++stats_.splits;
+      } else if (collapse(e.c, e.a, e.b, relative_floor, longest, ids) ||
+                 collapse(e.c, e.b, e.a, relative_floor, longest, ids)) {
+        ++made, ++stats_.collapses;
+      }
+    }
+    return made;
+  }
+
+  // Drops the vertices removed by collapses, keeping the order of the others.
+  void compact_vertices() {
+    if (std::find(dead_.begin(), dead_.end(), 1) == dead_.end()) return;
+    std::vector<Id> renumbered(m_.num_verts(), no_id);
+    Id kept = 0;
+    for (Id v = 0; v < m_.num_verts(); ++v) {
+      if (dead_[v]) continue;
+      for (int k = 0; k < 3; ++k)
+        m_.coords[3 * std::size_t(kept) + k] = m_.coords[3 * std::size_t(v) + k];
+      renumbered[v] = kept++;
+    }
+    m_.coords.resize(3 * std::size_t(kept));
+    for (Id& v : m_.cell2vert) v = renumbered[v];
+    for (Id& v : m_.facet2vert) v = renumbered[v];
+    dead_.assign(kept, 0);
   }
 
   // --- Smoothing -------------------------------------------------------------------------

@@ -207,7 +207,21 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
     // in range instead of 98.1 % (one pass of remesh3d_bench's; 0.95 and 1 gain nothing more).
     Improve3Options improve;
     improve.swap_below = 0.9;
-    const Improve3Stats improved = improve_mesh_3d(made.mesh, *used, improve);
+    // Departure (edge operations): where the front was run in the metric itself, interior
+    // edges longer than 1.45 are split and those shorter than 0.7 collapsed, in the metric as
+    // given (improve3d.hpp). On linear this puts 98.7 % of the edges in range instead of
+    // 98.4 % (4 passes of remesh3d_bench), at 1.07 times the tetrahedra and 1.8 times the
+    // improvement's time. Splitting at sqrt 2 makes halves at the lower end of the range: 96 %
+    // with collapses below 0.6, 98.2 % below 1/sqrt 2. Not where the anisotropy was limited:
+    // there, from 10:1 or 3:1 to the polar metrics' 100:1, the splits make as many short
+    // edges as they remove long ones (polar1 75 % instead of 80 %; docs/remesh.md).
+    const bool limited_field = limited != nullptr;
+    if (!limited_field) {
+      improve.split_above = 1.45;
+      improve.collapse_below = 0.7;
+    }
+    const Improve3Stats improved =
+        improve_mesh_3d(made.mesh, limited_field ? *used : field, improve);
     report.swaps = improved.swaps23 + improved.swaps32 + improved.edge_removals;
     report.moves = improved.moves;
   }

@@ -11,6 +11,7 @@
 #include <aftmesh/remesh/aft3d.hpp>
 #include <aftmesh/remesh/improve3d.hpp>
 #include <aftmesh/remesh/quality.hpp>
+#include <aftmesh/remesh/remesh.hpp>
 #include <aftmesh/remesh/surface3d.hpp>
 
 #include "random_surfaces.hpp"
@@ -21,6 +22,8 @@
 #include <map>
 #include <memory>
 #include <numbers>
+#include <set>
+#include <utility>
 #include <vector>
 
 namespace aftmesh {
@@ -302,6 +305,124 @@ TEST(Improve3d, SameInputSameResult) {
   improve_mesh_3d(b, field);
   EXPECT_EQ(a.coords, b.coords);
   EXPECT_EQ(a.cell2vert, b.cell2vert);
+}
+
+// --- Edge operations in the metric (split_above, collapse_below) ---------------------------
+
+// Of the interior edges (not sides of boundary facets): how many are longer than `above` and
+// shorter than `below` in the metric (integrated), and the longest and shortest.
+struct InteriorEdges {
+  std::size_t longer = 0, shorter = 0;
+  double longest = 0, shortest = 1e300;
+};
+InteriorEdges interior_edges(const Mesh3& m, const SizeField<3>& field, double above,
+                             double below) {
+  std::set<std::pair<Id, Id>> boundary;
+  for (Id f = 0; f < m.num_facets(); ++f)
+    for (int k = 0; k < 3; ++k)
+      boundary.insert(std::minmax(m.facet(f)[k], m.facet(f)[(k + 1) % 3]));
+  InteriorEdges e;
+  for (const auto& [a, b] : mesh_edges(m)) {
+    if (boundary.count(std::minmax(a, b))) continue;
+    const double l = edge_metric_length<3>(m.point(a), m.point(b), field);
+    e.longer += l > above;
+    e.shorter += l < below;
+    e.longest = std::max(e.longest, l);
+    e.shortest = std::min(e.shortest, l);
+  }
+  return e;
+}
+
+// The boundary facets as point triples (independent of the vertex numbering), sorted.
+std::vector<std::array<double, 9>> facet_points(const Mesh3& m) {
+  std::vector<std::array<double, 9>> out;
+  for (Id f = 0; f < m.num_facets(); ++f) {
+    std::array<double, 9> x{};
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d) x[3 * k + d] = m.point(m.facet(f)[k])[d];
+    out.push_back(x);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// What the edge operations keep: a valid mesh of the same volume, the boundary facets (same
+// points, same order, same markers), every vertex in a cell.
+void check_after_edge_operations(const Mesh3& before, const Mesh3& mesh) {
+  CheckOptions check;
+  check.expected_measure = check_mesh(before).cell_measure;
+  check.measure_tolerance = 1e-12;
+  const MeshCheck result = check_mesh(mesh, check);
+  EXPECT_TRUE(result.ok()) << result.summary();
+  EXPECT_EQ(facet_points(mesh), facet_points(before));
+  EXPECT_EQ(mesh.facet_marker, before.facet_marker);
+  std::vector<char> used(mesh.num_verts(), 0);
+  for (Id v : mesh.cell2vert) used[v] = 1;
+  EXPECT_EQ(std::count(used.begin(), used.end(), 0), 0) << "vertices in no cell";
+}
+
+// A field asking for half the spacing the mesh was made at: the long interior edges are split
+// (the new vertices numbered after the others), and far fewer are left.
+TEST(Improve3d, LongEdgesAreSplit) {
+  const RandomSurface r = test::random_closed_surface(1);
+  SCOPED_TRACE(r.description);
+  const ConstantSizeField<3> fine(MeshParameters<3>::isotropic(0.5 * r.spacing));
+  Mesh3 mesh = generated(1);
+  const Mesh3 before = mesh;
+  const InteriorEdges e0 = interior_edges(before, fine, 1.45, 0.7);
+  Improve3Options options;
+  options.split_above = 1.45;
+  const Improve3Stats stats = improve_mesh_3d(mesh, fine, options);
+  check_after_edge_operations(before, mesh);
+  const InteriorEdges e1 = interior_edges(mesh, fine, 1.45, 0.7);
+  EXPECT_GT(stats.splits, e0.longer / 4);
+  EXPECT_EQ(stats.collapses, 0u);
+  EXPECT_GT(mesh.num_verts(), before.num_verts() + Id(stats.splits / 2));
+  EXPECT_LT(e1.longer, e0.longer / 4) << e0.longer << " -> " << e1.longer;
+  EXPECT_LT(e1.longest, e0.longest);
+  // Without collapses the numbering of the old vertices stays: the boundary ones are where
+  // they were, under the same ids.
+  EXPECT_EQ(mesh.facet2vert, before.facet2vert);
+  for (Id v : before.facet2vert) ASSERT_EQ(mesh.point(v), before.point(v)) << v;
+}
+
+// A field asking for twice the spacing: short interior edges are collapsed (a free end onto
+// the other, so the boundary stays as it was), the vertices left renumbered in their order.
+TEST(Improve3d, ShortEdgesAreCollapsed) {
+  const RandomSurface r = test::random_closed_surface(1);
+  SCOPED_TRACE(r.description);
+  const ConstantSizeField<3> coarse(MeshParameters<3>::isotropic(2 * r.spacing));
+  Mesh3 mesh = generated(1);
+  const Mesh3 before = mesh;
+  const InteriorEdges e0 = interior_edges(before, coarse, 1.45, 0.7);
+  Improve3Options options;
+  options.collapse_below = 0.7;
+  options.split_above = 1.45;
+  const Improve3Stats stats = improve_mesh_3d(mesh, coarse, options);
+  check_after_edge_operations(before, mesh);
+  const InteriorEdges e1 = interior_edges(mesh, coarse, 1.45, 0.7);
+  EXPECT_GT(stats.collapses, 0u);
+  EXPECT_EQ(mesh.num_verts() + Id(stats.collapses), before.num_verts() + Id(stats.splits));
+  EXPECT_LT(e1.shorter, e0.shorter) << e0.shorter << " -> " << e1.shorter;
+  // No collapse makes an edge longer than split_above: the longest interior edge grows at
+  // most to it.
+  EXPECT_LE(e1.longest, std::max(e0.longest, 1.45 * 1.05));
+}
+
+TEST(Improve3d, EdgeOperationsSameInputSameResult) {
+  const RandomSurface r = test::random_closed_surface(3);
+  const ConstantSizeField<3> fine(MeshParameters<3>::isotropic(0.6 * r.spacing));
+  Improve3Options options;
+  options.split_above = 1.45;
+  options.collapse_below = 0.7;
+  Mesh3 a = generated(3);
+  Mesh3 b = a;
+  const Improve3Stats sa = improve_mesh_3d(a, fine, options);
+  improve_mesh_3d(b, fine, options);
+  EXPECT_GT(sa.splits, 0u);
+  EXPECT_EQ(a.coords, b.coords);
+  EXPECT_EQ(a.cell2vert, b.cell2vert);
+  EXPECT_EQ(a.facet2vert, b.facet2vert);
 }
 
 // Without anything to act on: no cells, or every operation switched off.

@@ -34,9 +34,19 @@
 // and every cell made or moved is positively oriented by the exact predicate
 // (predicates::orient3d > 0).
 //
+// Edge operations (split_above, collapse_below; a departure from the chapter, whose front
+// places the points itself): the local operators of cavity-based adaptation (as in Mmg and
+// Feflo.a) on interior edges, for meshes whose edges the front left off the unit length. A
+// split replaces the n tetrahedra around an edge a-b by the 2n with its midpoint m,
+// (a, m, p_i, p_i+1) and (m, b, p_i, p_i+1); a collapse of a onto b removes the cells around
+// a-b and puts b in a's place in the others, when the link condition holds. Each is made
+// only when every cell it makes is positive (exact) and of quality above half the smallest
+// it replaces (splits: and above 1e-3).
+//
 // What never changes: the boundary facets (facet2vert, facet_marker: same vertices, same
-// order), the vertices of boundary facets and of faces between cells of different markers
-// (they never move), the vertex numbering, and each region: operations only replace cells of
+// order; renumbered only when a collapse removed a vertex before them), the vertices of
+// boundary facets and of faces between cells of different markers (they never move), the
+// vertex numbering (without edge operations), and each region: operations only replace cells of
 // one cell_marker by cells of the same marker. Cells are renumbered (the order of the cells
 // kept stays, new ones take the places of removed ones, the rest is compacted). Vertex and
 // cell fields are not carried.
@@ -68,6 +78,16 @@ struct Improve3Options {
   int smoothing_steps = 1;
   bool swaps = true;
   bool smoothing = true;
+  // Edge operations in the metric, off at 0 (a departure, see below): at the start of each
+  // round, before the swaps, interior edges (not sides of boundary facets or of faces
+  // between regions) longer than `split_above` are split at their midpoint, longest first,
+  // and those shorter than `collapse_below` collapsed, shortest first: a free end goes onto
+  // the other when no edge it makes is longer than `split_above` (sqrt 2 when splitting is
+  // off). Lengths are metric lengths by Simpson's rule along the edge. These add and remove
+  // vertices: the vertices kept stay in their order, the new ones after them, and vertex
+  // fields and global ids are dropped.
+  double split_above = 0;
+  double collapse_below = 0;
 };
 
 struct Improve3Stats {
@@ -75,6 +95,8 @@ struct Improve3Stats {
   std::size_t swaps32 = 0;        // 3-2: an edge of 3 tetrahedra replaced by a face
   std::size_t edge_removals = 0;  // edges of 4..max_ring_size tetrahedra removed (4-4, 5-6, ...)
   std::size_t moves = 0;          // vertex moves made by the smoothing
+  std::size_t splits = 0;         // edges split (split_above)
+  std::size_t collapses = 0;      // edges collapsed (collapse_below)
   int passes = 0;                 // rounds run
   // Mean ratio in the metric over all cells, before and after.
   double min_quality_before = 0, min_quality_after = 0;
