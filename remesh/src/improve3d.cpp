@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <map>
 #include <utility>
 #include <vector>
 
@@ -81,6 +82,7 @@ struct Plan {
   std::vector<double> made_quality;
   double quality = -infinity;  // the smallest of made_quality
   int ring = 0;                // edge removal: the tetrahedra around the edge; 2-3: 0
+  bool boundary = false;       // made cells may have faces on the boundary not in `old`'s
 };
 
 class Improver {
@@ -271,7 +273,7 @@ class Improver {
               across = ids[k];
             }
         }
-        assert(found);
+        assert(found || plan.boundary);
       }
   }
 
@@ -562,6 +564,15 @@ class Improver {
     for (Id r : ring_cells_) old_worst = std::min(old_worst, q_[r]);
     floor = std::max(floor, relative_floor * old_worst);
     const Id m = add_vertex(0.5 * (m_.point(a) + m_.point(b)));
+    // Not when it would make an edge shorter than collapse_below: far from the unit length,
+    // splits that make short sides as they remove long ones leave the mesh no closer to the
+    // metric (polar2 of remesh3d_bench: 92 % in range with this test, 83 % without).
+    if (o_.collapse_below > 0)
+      for (Id p : ring_)
+        if (edge_length(m, p) < o_.collapse_below) {
+          drop_last_vertex();
+          return false;
+        }
     plan_.old.assign(ring_cells_.begin(), ring_cells_.end());
     plan_.made.clear();
     plan_.made_quality.clear();
@@ -581,6 +592,120 @@ class Improver {
       }
     }
     replace(plan_, ids);
+    return true;
+  }
+
+  // The tetrahedra around the boundary edge (a, b) of cell c, from one boundary face to the
+  // other: ring_cells_[i] = (a, b, ring_[i], ring_[i+1]) positively oriented, i < k, with
+  // (a, b, ring_[0]) and (a, b, ring_[k]) the faces with no cell beyond. False when the edge
+  // is interior, touches another region or has more than `limit` cells around it.
+  bool open_ring(Id c, Id a, Id b, int limit) {
+    ring_.clear();
+    ring_cells_.clear();
+    const int ia = local(c, a), ib = local(c, b);
+    int others[2], count = 0;
+    for (int k = 0; k < 4; ++k)
+      if (k != ia && k != ib) others[count++] = k;
+    const int perm[4] = {ia, ib, others[0], others[1]};
+    int inversions = 0;
+    for (int x = 0; x < 4; ++x)
+      for (int y = x + 1; y < 4; ++y) inversions += perm[x] > perm[y];
+    if (inversions % 2) std::swap(others[0], others[1]);
+    const int marker = m_.marker_of_cell(c);
+    auto other = [&](Id d, Id u) {  // the vertex of d not a, b or u
+      for (int k = 0; k < 4; ++k) {
+        const Id w = m_.cell2vert[4 * std::size_t(d) + k];
+        if (w != a && w != b && w != u) return w;
+      }
+      return no_id;
+    };
+    // Back to the first cell: across the face (a, b, pi), opposite pj.
+    Id at = c, pi = m_.cell2vert[4 * std::size_t(c) + others[0]],
+       pj = m_.cell2vert[4 * std::size_t(c) + others[1]];
+    for (int steps = 0;; ++steps) {
+      const Id prev = n_[4 * std::size_t(at) + local(at, pj)];
+      if (prev == no_id) break;
+      if (prev == c || steps > limit || m_.marker_of_cell(prev) != marker) return false;
+      const Id pk = other(prev, pi);
+      pj = pi, pi = pk, at = prev;
+    }
+    for (;;) {
+      ring_.push_back(pi);
+      ring_cells_.push_back(at);
+      if (int(ring_cells_.size()) > limit) return false;
+      const Id next = n_[4 * std::size_t(at) + local(at, pi)];  // across (a, b, pj)
+      if (next == no_id) break;
+      if (m_.marker_of_cell(next) != marker) return false;
+      const Id pk = other(next, pj);
+      pi = pj, pj = pk, at = next;
+    }
+    ring_.push_back(pj);
+    return true;
+  }
+
+  // The boundary facets by their sorted vertices (built at the first boundary split).
+  std::map<std::array<Id, 3>, Id> facet_index_;
+  Id facet_id(Id a, Id b, Id c) {
+    if (facet_index_.empty())
+      for (Id f = 0; f < m_.num_facets(); ++f) {
+        const Id* v = &m_.facet2vert[3 * std::size_t(f)];
+        facet_index_[sorted(v[0], v[1], v[2])] = f;
+      }
+    const auto it = facet_index_.find(sorted(a, b, c));
+    return it == facet_index_.end() ? no_id : it->second;
+  }
+
+  // Splits the boundary edge a-b (of cell c) between two boundary facets of one marker in one
+  // plane, at its midpoint m when m lies in that plane exactly: the cells as split() does,
+  // each facet (a, b, p) into (a, m, p) and (m, b, p) in its own orientation; m is fixed.
+  bool split_boundary(Id c, Id a, Id b, double floor, std::vector<Id>& ids) {
+    if (!open_ring(c, a, b, max_split_ring)) return false;
+    const Id p0 = ring_.front(), pk = ring_.back();
+    const Id f1 = facet_id(a, b, p0), f2 = facet_id(a, b, pk);
+    if (f1 == no_id || f2 == no_id || m_.facet_marker[f1] != m_.facet_marker[f2]) return false;
+    if (predicates::orient3d(p(a), p(b), p(p0), p(pk)) != 0) return false;
+    double old_worst = infinity;
+    for (Id r : ring_cells_) old_worst = std::min(old_worst, q_[r]);
+    floor = std::max(floor, relative_floor * old_worst);
+    const Id m = add_vertex(0.5 * (m_.point(a) + m_.point(b)));
+    auto reject = [&] {
+      drop_last_vertex();
+      return false;
+    };
+    if (predicates::orient3d(p(a), p(b), p(p0), p(m)) != 0) return reject();
+    if (o_.collapse_below > 0)
+      for (Id q : ring_)
+        if (edge_length(m, q) < o_.collapse_below) return reject();
+    plan_.old.assign(ring_cells_.begin(), ring_cells_.end());
+    plan_.made.clear();
+    plan_.made_quality.clear();
+    plan_.quality = infinity;
+    for (std::size_t i = 0; i + 1 < ring_.size(); ++i)
+      for (const Tet& u : {Tet{a, m, ring_[i], ring_[i + 1]}, Tet{m, b, ring_[i], ring_[i + 1]}}) {
+        const double qu = quality(u);
+        if (!(qu > floor) || !positive(u)) return reject();
+        plan_.made.push_back(u);
+        plan_.made_quality.push_back(qu);
+        plan_.quality = std::min(plan_.quality, qu);
+      }
+    plan_.boundary = true;
+    replace(plan_, ids);
+    plan_.boundary = false;
+    fixed_[m] = 1;
+    for (const Id f : {f1, f2}) {
+      std::array<Id, 3> first{}, second{};
+      for (int k = 0; k < 3; ++k) {
+        const Id v = m_.facet2vert[3 * std::size_t(f) + k];
+        first[k] = v == b ? m : v;
+        second[k] = v == a ? m : v;
+      }
+      facet_index_.erase(sorted(a, b, f == f1 ? p0 : pk));
+      std::copy(first.begin(), first.end(), m_.facet2vert.begin() + 3 * std::ptrdiff_t(f));
+      facet_index_[sorted(first[0], first[1], first[2])] = f;
+      const Id g = m_.num_facets();
+      m_.add_facet(second, m_.facet_marker[f]);
+      facet_index_[sorted(second[0], second[1], second[2])] = g;
+    }
     return true;
   }
 
@@ -722,7 +847,9 @@ class Improver {
     for (const Edge& e : edges_beyond(above, below)) {
       if (!holds(e.c, e.a, e.b) || dead_[e.a] || dead_[e.b]) continue;
       if (above > 0 && e.length > above) {
-        if (split(e.c, e.a, e.b, split_floor, ids)) ++made, ++stats_.splits;
+        if (split(e.c, e.a, e.b, split_floor, ids) ||
+            (o_.split_boundary && split_boundary(e.c, e.a, e.b, split_floor, ids)))
+          ++made, ++stats_.splits;
       } else if (collapse(e.c, e.a, e.b, relative_floor, longest, ids) ||
                  collapse(e.c, e.b, e.a, relative_floor, longest, ids)) {
         ++made, ++stats_.collapses;

@@ -143,16 +143,21 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
   // metrics sampled on a coarse mesh), the surface and the tetrahedra are made again. First
   // with the spacings divided by 1.05 instead of 1.1, the same metric on other points: whether
   // a run stalls depends on the points, and on linear this retry mostly gets through. Then
-  // with the anisotropy limited to 10:1, to 3:1 and to none, by raising the small spacings (a
-  // coarser mesh across the layers, never a larger one). Each retry is said in the warnings.
+  // with the anisotropy limited to 10:1, 7:1, 5:1, 3:1 and none, by raising the small spacings
+  // (a coarser mesh across the layers, never a larger one); the edge operations of the
+  // improvement then refine it towards the metric as given. Each retry is said in the
+  // warnings. (Tried: 10, 3 and 1 only; polar1 then falls to 3:1 or 1:1, 81.6 % in range
+  // instead of 83.8 % with 5:1.)
   // The tries before the last give up after 10 re-frontings: more seldom help (measured: 40
   // rounds on polar2 take 50 s and leave as many faces as the first).
   struct Attempt {
     double divisor, cap;  // cap 0: the anisotropy as it is
   };
-  const std::array<Attempt, 5> attempts = {{{length_calibration, 0},
+  const std::array<Attempt, 7> attempts = {{{length_calibration, 0},
                                             {1.05, 0},
                                             {length_calibration, 10},
+                                            {length_calibration, 7},
+                                            {length_calibration, 5},
                                             {length_calibration, 3},
                                             {length_calibration, 1}}};
   Aft3Result made;
@@ -207,21 +212,20 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
     // in range instead of 98.1 % (one pass of remesh3d_bench's; 0.95 and 1 gain nothing more).
     Improve3Options improve;
     improve.swap_below = 0.9;
-    // Departure (edge operations): where the front was run in the metric itself, interior
-    // edges longer than 1.45 are split and those shorter than 0.7 collapsed, in the metric as
-    // given (improve3d.hpp). On linear this puts 98.7 % of the edges in range instead of
-    // 98.4 % (4 passes of remesh3d_bench), at 1.07 times the tetrahedra and 1.8 times the
-    // improvement's time. Splitting at sqrt 2 makes halves at the lower end of the range: 96 %
-    // with collapses below 0.6, 98.2 % below 1/sqrt 2. Not where the anisotropy was limited:
-    // there, from 10:1 or 3:1 to the polar metrics' 100:1, the splits make as many short
-    // edges as they remove long ones (polar1 75 % instead of 80 %; docs/remesh.md).
-    const bool limited_field = limited != nullptr;
-    if (!limited_field) {
-      improve.split_above = 1.45;
-      improve.collapse_below = 0.7;
-    }
-    const Improve3Stats improved =
-        improve_mesh_3d(made.mesh, limited_field ? *used : field, improve);
+    // Departure (edge operations): interior edges longer than 1.45 are split and those shorter
+    // than 0.7 collapsed, in the metric as given (improve3d.hpp), also where the front was run
+    // with the anisotropy limited. 4 passes of remesh3d_bench: linear 98.7 % in range instead
+    // of 98.4 %; polar1 (made at 5:1) 83.8 % instead of 80 %, polar2 (10:1) 92.2 % instead of
+    // 78 %. Splitting at sqrt 2 makes halves at the lower end of the range: 96 % on linear
+    // with collapses below 0.6, 98.2 % below 1/sqrt 2. Tried, not kept: 8 rounds instead of 4
+    // (polar1 86.6 %, polar2 92.9 %, twice the improvement's time); adapting the previous mesh
+    // with these operations instead of a new front at a limited anisotropy (polar 74-83 %,
+    // falling pass after pass as its cells degrade).
+    improve.split_above = 1.45;
+    improve.collapse_below = 0.7;
+    improve.split_boundary = true;
+    const Improve3Stats improved = improve_mesh_3d(made.mesh, field, improve);
+    report.boundary_sides = made.mesh.num_facets();
     report.swaps = improved.swaps23 + improved.swaps32 + improved.edge_removals;
     report.moves = improved.moves;
   }

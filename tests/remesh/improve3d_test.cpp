@@ -409,6 +409,57 @@ TEST(Improve3d, ShortEdgesAreCollapsed) {
   EXPECT_LE(e1.longest, std::max(e0.longest, 1.45 * 1.05));
 }
 
+// The area of the boundary facets of each marker.
+std::map<int, double> facet_areas(const Mesh3& m) {
+  std::map<int, double> area;
+  for (Id f = 0; f < m.num_facets(); ++f) {
+    const auto v = m.facet(f);
+    const Vec a = m.point(v[0]), b = m.point(v[1]), c = m.point(v[2]);
+    area[m.facet_marker[f]] += 0.5 * (b - a).cross(c - a).norm();
+  }
+  return area;
+}
+
+// With split_boundary, long edges between coplanar boundary facets (the box's sides; not the
+// ball cavities' facets) are split too: more facets, each marker's area and the volume the
+// same, the mesh valid.
+TEST(Improve3d, FlatBoundaryEdgesAreSplit) {
+  const RandomSurface r = test::random_closed_surface(1);
+  SCOPED_TRACE(r.description);
+  const ConstantSizeField<3> fine(MeshParameters<3>::isotropic(0.5 * r.spacing));
+  Improve3Options options;
+  options.split_above = 1.45;
+  options.collapse_below = 0.7;
+  Mesh3 inside = generated(1);
+  const Improve3Stats interior = improve_mesh_3d(inside, fine, options);
+  EXPECT_EQ(inside.num_facets(), generated(1).num_facets());
+  options.split_boundary = true;
+  Mesh3 mesh = generated(1);
+  const Mesh3 before = mesh;
+  const Improve3Stats stats = improve_mesh_3d(mesh, fine, options);
+  CheckOptions check;
+  check.expected_measure = check_mesh(before).cell_measure;
+  check.measure_tolerance = 1e-12;
+  const MeshCheck result = check_mesh(mesh, check);
+  EXPECT_TRUE(result.ok()) << result.summary();
+  EXPECT_GT(mesh.num_facets(), before.num_facets() + before.num_facets() / 4);
+  EXPECT_GT(stats.splits, interior.splits);
+  const auto a0 = facet_areas(before), a1 = facet_areas(mesh);
+  ASSERT_EQ(a0.size(), a1.size());
+  for (const auto& [marker, area] : a0) EXPECT_NEAR(a1.at(marker), area, 1e-12 * area) << marker;
+  // Fewer long boundary edges than without.
+  auto long_boundary_edges = [&](const Mesh3& m) {
+    std::set<std::pair<Id, Id>> sides;
+    for (Id f = 0; f < m.num_facets(); ++f)
+      for (int k = 0; k < 3; ++k) sides.insert(std::minmax(m.facet(f)[k], m.facet(f)[(k + 1) % 3]));
+    std::size_t n = 0;
+    for (const auto& [a, b] : sides)
+      n += edge_metric_length<3>(m.point(a), m.point(b), fine) > 1.45;
+    return n;
+  };
+  EXPECT_LT(long_boundary_edges(mesh), long_boundary_edges(inside) / 2);
+}
+
 TEST(Improve3d, EdgeOperationsSameInputSameResult) {
   const RandomSurface r = test::random_closed_surface(3);
   const ConstantSizeField<3> fine(MeshParameters<3>::isotropic(0.6 * r.spacing));

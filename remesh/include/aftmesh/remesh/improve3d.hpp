@@ -41,7 +41,8 @@
 // (a, m, p_i, p_i+1) and (m, b, p_i, p_i+1); a collapse of a onto b removes the cells around
 // a-b and puts b in a's place in the others, when the link condition holds. Each is made
 // only when every cell it makes is positive (exact) and of quality above half the smallest
-// it replaces (splits: and above 1e-3).
+// it replaces (splits: and above 1e-3, and none of the new edges from m shorter than
+// collapse_below).
 //
 // What never changes: the boundary facets (facet2vert, facet_marker: same vertices, same
 // order; renumbered only when a collapse removed a vertex before them), the vertices of
@@ -88,6 +89,11 @@ struct Improve3Options {
   // fields and global ids are dropped.
   double split_above = 0;
   double collapse_below = 0;
+  // split_above applies also to boundary edges between two boundary facets of one marker in
+  // one plane (exactly), when the midpoint lies in that plane exactly (as on the faces of a
+  // box); each such facet is then split in two, the new vertex fixed. Curved boundaries,
+  // whose facets are not coplanar, are left as they are.
+  bool split_boundary = false;
 };
 
 struct Improve3Stats {
