@@ -148,8 +148,13 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
   // improvement then refine it towards the metric as given. Each retry is said in the
   // warnings. (Tried: 10, 3 and 1 only; polar1 then falls to 3:1 or 1:1, 81.6 % in range
   // instead of 83.8 % with 5:1.)
-  // The tries before the last give up after 10 re-frontings: more seldom help (measured: 40
-  // rounds on polar2 take 50 s and leave as many faces as the first).
+  // The two tries in the metric as it is give up after 4 re-frontings, those with a limit
+  // after 10, the last after 40. Measured on linear and polar2 (remesh3d_bench, the faces left
+  // at each round): every try in the metric as it is that completed did so within 3 rounds
+  // (42-150 faces left at the first), and no other came below 20 faces in 10 rounds; with 10
+  // rounds for them a pass of polar1 took up to 550 s, with 4 250 s. The tries with a limit
+  // need more: at 4 rounds polar1's third pass fell through 5:1 and 3:1 to 1:1 (70 % in
+  // range instead of 84 %).
   struct Attempt {
     double divisor, cap;  // cap 0: the anisotropy as it is
   };
@@ -180,7 +185,7 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
     surface_stats = {};
     triangles = remesh_surface(boundary, *used, source, surface_options, &surface_stats, &closed);
     report.seconds_boundary += seconds_since(clock);
-    aft.max_refronts = k + 1 < attempts.size() ? 10 : Aft3Options{}.max_refronts;
+    aft.max_refronts = k + 1 == attempts.size() ? Aft3Options{}.max_refronts : at.cap > 0 ? 10 : 4;
     made = advance_front_3d(Front3::from(closed), *used, aft);
     report.seconds_generation += seconds_since(clock);
     const std::string how = at.cap > 0
@@ -214,9 +219,9 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
     improve.swap_below = 0.9;
     // Departure (edge operations): interior edges longer than 1.45 are split and those shorter
     // than 0.7 collapsed, in the metric as given (improve3d.hpp), also where the front was run
-    // with the anisotropy limited. 4 passes of remesh3d_bench: linear 98.7 % in range instead
-    // of 98.4 %; polar1 (made at 5:1) 83.8 % instead of 80 %, polar2 (10:1) 92.2 % instead of
-    // 78 %. Splitting at sqrt 2 makes halves at the lower end of the range: 96 % on linear
+    // with the anisotropy limited. remesh3d_bench (linear 4 passes, polar 3): linear 98.9 % in
+    // range instead of 98.4 %; polar1 (made at 5:1) 83.8 % instead of 79 %, polar2 (10:1)
+    // 92.5 % instead of 78 %. Splitting at sqrt 2 makes halves at the lower end of the range: 96 % on linear
     // with collapses below 0.6, 98.2 % below 1/sqrt 2. Tried, not kept: 8 rounds instead of 4
     // (polar1 86.6 %, polar2 92.9 %, twice the improvement's time); adapting the previous mesh
     // with these operations instead of a new front at a limited anisotropy (polar 74-83 %,
@@ -228,6 +233,8 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
     report.boundary_sides = made.mesh.num_facets();
     report.swaps = improved.swaps23 + improved.swaps32 + improved.edge_removals;
     report.moves = improved.moves;
+    report.splits = improved.splits;
+    report.collapses = improved.collapses;
   }
   report.seconds_improvement = seconds_since(clock);
 

@@ -105,13 +105,18 @@ TEST(Remesh3, FollowsTheLinearAnalyticMetric) {
       const Matrix<3> t = field->transformation(mesh.point(v));
       metric[v] = t.transpose() * t;
     }
-    mesh = remesh<3>(mesh, metric, {}, "cube").mesh;
+    RemeshResult<3> r = remesh<3>(mesh, metric, {}, "cube");
+    // The improvement's edge operations act on every pass (remesh3d.cpp).
+    EXPECT_GT(r.report.splits, 0u) << "pass " << pass;
+    EXPECT_GT(r.report.collapses, 0u) << "pass " << pass;
+    EXPECT_EQ(r.report.boundary_sides, r.mesh.num_facets());
+    mesh = std::move(r.mesh);
     ASSERT_TRUE(check_mesh(mesh).ok());
     c = metric_conformity(mesh, *field);
   }
-  // Measured: 95.4% in range, mean 0.871, minimum 0.535 (92.2%, 0.869, 0.461 before the
-  // sizes were calibrated, remesh3d.cpp).
-  EXPECT_GE(c.in_range_fraction(), 0.94);
+  // Measured: 97.1% in range, mean 0.883, minimum 0.620 (95.4%, 0.871, 0.535 before the edge
+  // operations; 92.2%, 0.869, 0.461 before the sizes were calibrated, remesh3d.cpp).
+  EXPECT_GE(c.in_range_fraction(), 0.96);
   EXPECT_GE(c.mean_quality, 0.85);
   EXPECT_GT(c.min_quality, 0.4);
   EXPECT_GT(mesh.num_cells(), 3000u);
