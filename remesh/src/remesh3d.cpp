@@ -221,9 +221,9 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
     // than 0.7 collapsed, in the metric as given (improve3d.hpp), also where the front was run
     // with the anisotropy limited. remesh3d_bench (linear 4 passes, polar 3): linear 98.9 % in
     // range instead of 98.4 %; polar1 (made at 5:1) 83.8 % instead of 79 %, polar2 (10:1)
-    // 92.5 % instead of 78 %. Splitting at sqrt 2 makes halves at the lower end of the range: 96 % on linear
-    // with collapses below 0.6, 98.2 % below 1/sqrt 2. Tried, not kept: 8 rounds instead of 4
-    // (polar1 86.6 %, polar2 92.9 %, twice the improvement's time); adapting the previous mesh
+    // 92.5 % instead of 78 %. Splitting at sqrt 2 makes halves at the lower end of the range: 96 %
+    // on linear with collapses below 0.6, 98.2 % below 1/sqrt 2. Tried, not kept: 8 rounds instead
+    // of 4 (polar1 86.6 %, polar2 92.9 %, twice the improvement's time); adapting the previous mesh
     // with these operations instead of a new front at a limited anisotropy (polar 74-83 %,
     // falling pass after pass as its cells degrade).
     improve.split_above = 1.45;
