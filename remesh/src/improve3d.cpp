@@ -725,9 +725,11 @@ class Improver {
 
   // Whether plan.made fills the cavity of plan.old face to face: each face of a made cell is
   // an outer face of the cavity, or the face of exactly one other made cell, and each outer
-  // face is that of exactly one made cell.
+  // face is that of exactly one made cell. `gone` and `come` (sorted vertices): boundary
+  // faces of the cavity the operation removes, and those it makes instead (a boundary flip).
   std::vector<std::array<Id, 3>> faces_, outer_faces_;
-  bool closes(const Plan& plan) {
+  bool closes(const Plan& plan, const std::vector<std::array<Id, 3>>& gone = {},
+              const std::vector<std::array<Id, 3>>& come = {}) {
     outer_faces_.clear();
     for (Id c : plan.old)
       for (int i = 0; i < 4; ++i) {
@@ -736,8 +738,10 @@ class Improver {
             std::find(plan.old.begin(), plan.old.end(), beyond) != plan.old.end())
           continue;
         const Id* v = &m_.cell2vert[4 * std::size_t(c)];
-        outer_faces_.push_back(sorted(v[facet_of[i][0]], v[facet_of[i][1]], v[facet_of[i][2]]));
+        const auto face = sorted(v[facet_of[i][0]], v[facet_of[i][1]], v[facet_of[i][2]]);
+        if (std::find(gone.begin(), gone.end(), face) == gone.end()) outer_faces_.push_back(face);
       }
+    outer_faces_.insert(outer_faces_.end(), come.begin(), come.end());
     faces_.clear();
     for (const Tet& t : plan.made)
       for (int i = 0; i < 4; ++i)
@@ -836,6 +840,76 @@ class Improver {
     return true;
   }
 
+  // Departure (edge operations): a long edge that cannot be split without making an edge
+  // below collapse_below (a vertex of its ring lies near its midpoint in the metric, as where
+  // the front was run with the anisotropy limited) is removed instead, by the edge removal of
+  // plan_edge_removal, when the edges it makes (the diagonals of the ring, and the closing
+  // side of an open ring) are all shorter than it and its cells above half the worst it
+  // replaces. Splitting through to the metric would need the short edge collapsed later,
+  // which its neighbours often refuse. remesh3d_bench, polar2: 93.8 % in range instead of
+  // 92.5 %. Fills plan_ (its cells positive, exact); `open`: the ring is an open one.
+  bool plan_long_removal(Id a, Id b, double length, bool open) {
+    double old_worst = infinity;
+    for (Id r : ring_cells_) old_worst = std::min(old_worst, q_[r]);
+    if (!(plan_edge_removal(a, b, std::max(split_floor, relative_floor * old_worst)) > 0))
+      return false;
+    const int n = int(ring_.size());
+    auto at = [&](Id v) { return int(std::find(ring_.begin(), ring_.end(), v) - ring_.begin()); };
+    for (const Tet& u : plan_.made)
+      for (int x = 0; x < 4; ++x)
+        for (int y = x + 1; y < 4; ++y) {
+          if (u[x] == a || u[x] == b || u[y] == a || u[y] == b) continue;
+          const int i = at(u[x]), j = at(u[y]);
+          const bool side = std::abs(i - j) == 1 || (!open && std::abs(i - j) == n - 1);
+          if (!side && !(edge_length(u[x], u[y]) < length)) return false;
+        }
+    for (const Tet& u : plan_.made)
+      if (!positive(u)) return false;
+    return true;
+  }
+
+  bool remove_long(Id c, Id a, Id b, double length, std::vector<Id>& ids) {
+    if (!edge_ring(c, a, b) || !plan_long_removal(a, b, length, false) || !closes(plan_))
+      return false;
+    replace(plan_, ids);
+    return true;
+  }
+
+  // Whether the facets (a, b, p) and (a, b, q) lie in one plane, to rounding (the surface
+  // mesher's points on a plane are on it to rounding only).
+  bool flat(Id a, Id b, Id p, Id q) const {
+    const Vec e = m_.point(b) - m_.point(a), u = m_.point(p) - m_.point(a),
+              w = m_.point(q) - m_.point(a);
+    return std::abs(e.cross(u).dot(w)) <= 1e-12 * e.norm() * u.norm() * w.norm();
+  }
+
+  // The same for a long boundary edge a-b (of cell c) between two facets of one marker in one
+  // plane: the edge removal of its open ring p0..pk, whose closing side p0-pk becomes the new
+  // boundary edge; the facets (a, b, p0) and (a, b, pk) become (a, p0, pk) and (b, pk, p0),
+  // each in its own orientation (the flip of the boundary edge in the plane). remesh3d_bench,
+  // polar2: 95.4 % in range instead of 93.8 %, the long edges on the boundary from 1 360 to
+  // 830.
+  bool flip_long_boundary(Id c, Id a, Id b, double length, std::vector<Id>& ids) {
+    if (!open_ring(c, a, b, max_ring - 1)) return false;
+    const Id p0 = ring_.front(), pk = ring_.back();
+    const Id f1 = facet_id(a, b, p0), f2 = facet_id(a, b, pk);
+    if (f1 == no_id || f2 == no_id || m_.facet_marker[f1] != m_.facet_marker[f2] ||
+        !flat(a, b, p0, pk) || !plan_long_removal(a, b, length, true) ||
+        !closes(plan_, {sorted(a, b, p0), sorted(a, b, pk)},
+                {sorted(a, p0, pk), sorted(b, p0, pk)}))
+      return false;
+    plan_.boundary = true;
+    replace(plan_, ids);
+    plan_.boundary = false;
+    for (const Id f : {f1, f2}) {
+      Id* v = &m_.facet2vert[3 * std::size_t(f)];
+      facet_index_.erase(sorted(v[0], v[1], v[2]));
+      std::replace(v, v + 3, f == f1 ? b : a, f == f1 ? pk : p0);
+      facet_index_[sorted(v[0], v[1], v[2])] = f;
+    }
+    return true;
+  }
+
   // One round of splits (longest first) and collapses (shortest first) of the edges off
   // [collapse_below, split_above]; an edge whose cell changed since the list was made waits
   // for the next round. Returns the operations made.
@@ -848,8 +922,12 @@ class Improver {
       if (!holds(e.c, e.a, e.b) || dead_[e.a] || dead_[e.b]) continue;
       if (above > 0 && e.length > above) {
         if (split(e.c, e.a, e.b, split_floor, ids) ||
-            (o_.split_boundary && split_boundary(e.c, e.a, e.b, split_floor, ids)))
+            (o_.split_boundary && split_boundary(e.c, e.a, e.b, split_floor, ids))) {
           ++made, ++stats_.splits;
+        } else if (remove_long(e.c, e.a, e.b, e.length, ids) ||
+                   (o_.split_boundary && flip_long_boundary(e.c, e.a, e.b, e.length, ids))) {
+          ++made, ++stats_.long_removals;
+        }
       } else if (collapse(e.c, e.a, e.b, relative_floor, longest, ids) ||
                  collapse(e.c, e.b, e.a, relative_floor, longest, ids)) {
         ++made, ++stats_.collapses;

@@ -225,13 +225,16 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
     // on linear with collapses below 0.6, 98.2 % below 1/sqrt 2. Tried, not kept: 8 rounds instead
     // of 4 (polar1 86.6 %, polar2 92.9 %, twice the improvement's time); adapting the previous mesh
     // with these operations instead of a new front at a limited anisotropy (polar 74-83 %,
-    // falling pass after pass as its cells degrade).
+    // falling pass after pass as its cells degrade). Long edges whose split is refused are
+    // removed instead (edge removal inside, flips on flat boundaries): polar2 95.4 % instead
+    // of 92.5 %, polar1 89.0 % instead of 83.8 %, linear 99.0 %.
     improve.split_above = 1.45;
     improve.collapse_below = 0.7;
     improve.split_boundary = true;
     const Improve3Stats improved = improve_mesh_3d(made.mesh, field, improve);
     report.boundary_sides = made.mesh.num_facets();
-    report.swaps = improved.swaps23 + improved.swaps32 + improved.edge_removals;
+    report.swaps =
+        improved.swaps23 + improved.swaps32 + improved.edge_removals + improved.long_removals;
     report.moves = improved.moves;
     report.splits = improved.splits;
     report.collapses = improved.collapses;

@@ -460,6 +460,39 @@ TEST(Improve3d, FlatBoundaryEdgesAreSplit) {
   EXPECT_LT(long_boundary_edges(mesh), long_boundary_edges(inside) / 2);
 }
 
+// A field four times finer along x than the mesh: many long edges cannot be split without a
+// short new edge (a vertex of their ring near the midpoint in the metric) and are removed
+// instead, inside by edge removal and on the box's sides by a flip in their plane. The mesh
+// stays valid, of the same volume and of the same area per marker, and its long edges are
+// fewer and shorter than where only splits were allowed.
+TEST(Improve3d, LongEdgesThatCannotBeSplitAreRemoved) {
+  const RandomSurface r = test::random_closed_surface(1);
+  SCOPED_TRACE(r.description);
+  const ConstantSizeField<3> stretched(
+      {Matrix<3>::Identity(), Vector<3>(0.25 * r.spacing, r.spacing, r.spacing)});
+  Improve3Options options;
+  options.split_above = 1.45;
+  options.collapse_below = 0.7;
+  options.split_boundary = true;
+  Mesh3 mesh = generated(1);
+  const Mesh3 before = mesh;
+  const Improve3Stats stats = improve_mesh_3d(mesh, stretched, options);
+  CheckOptions check;
+  check.expected_measure = check_mesh(before).cell_measure;
+  check.measure_tolerance = 1e-12;
+  const MeshCheck result = check_mesh(mesh, check);
+  EXPECT_TRUE(result.ok()) << result.summary();
+  EXPECT_GT(stats.long_removals, 0u);
+  EXPECT_GT(stats.splits, 0u);
+  const auto a0 = facet_areas(before), a1 = facet_areas(mesh);
+  ASSERT_EQ(a0.size(), a1.size());
+  for (const auto& [marker, area] : a0) EXPECT_NEAR(a1.at(marker), area, 1e-12 * area) << marker;
+  const InteriorEdges e0 = interior_edges(before, stretched, 1.45, 0.7);
+  const InteriorEdges e1 = interior_edges(mesh, stretched, 1.45, 0.7);
+  EXPECT_LT(e1.longer, e0.longer / 4) << e0.longer << " -> " << e1.longer;
+  EXPECT_LT(e1.longest, e0.longest);
+}
+
 TEST(Improve3d, EdgeOperationsSameInputSameResult) {
   const RandomSurface r = test::random_closed_surface(3);
   const ConstantSizeField<3> fine(MeshParameters<3>::isotropic(0.6 * r.spacing));

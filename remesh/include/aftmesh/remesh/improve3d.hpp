@@ -42,10 +42,13 @@
 // a-b and puts b in a's place in the others, when the link condition holds. Each is made
 // only when every cell it makes is positive (exact) and of quality above half the smallest
 // it replaces (splits: and above 1e-3, and none of the new edges from m shorter than
-// collapse_below).
+// collapse_below). A long edge whose split is refused for a short new edge is removed instead
+// (edge removal, or on a flat boundary the flip of the edge in its plane) when every edge
+// that makes is shorter than it.
 //
 // What never changes: the boundary facets (facet2vert, facet_marker: same vertices, same
-// order; renumbered only when a collapse removed a vertex before them), the vertices of
+// order; renumbered only when a collapse removed a vertex before them; split and flipped
+// in their planes with split_boundary), the vertices of
 // boundary facets and of faces between cells of different markers (they never move), the
 // vertex numbering (without edge operations), and each region: operations only replace cells of
 // one cell_marker by cells of the same marker. Cells are renumbered (the order of the cells
@@ -91,8 +94,10 @@ struct Improve3Options {
   double collapse_below = 0;
   // split_above applies also to boundary edges between two boundary facets of one marker in
   // one plane (exactly), when the midpoint lies in that plane exactly (as on the faces of a
-  // box); each such facet is then split in two, the new vertex fixed. Curved boundaries,
-  // whose facets are not coplanar, are left as they are.
+  // box); each such facet is then split in two, the new vertex fixed. A long boundary edge
+  // that is not split is flipped in its plane (the two facets on it become the two on the
+  // other diagonal of their quadrilateral) when its ring allows. Curved boundaries, whose
+  // facets are not coplanar, are left as they are.
   bool split_boundary = false;
 };
 
@@ -103,7 +108,10 @@ struct Improve3Stats {
   std::size_t moves = 0;          // vertex moves made by the smoothing
   std::size_t splits = 0;         // edges split (split_above)
   std::size_t collapses = 0;      // edges collapsed (collapse_below)
-  int passes = 0;                 // rounds run
+  // Long edges removed where their split was refused: interior ones by edge removal, boundary
+  // ones (split_boundary) by a flip in their plane.
+  std::size_t long_removals = 0;
+  int passes = 0;  // rounds run
   // Mean ratio in the metric over all cells, before and after.
   double min_quality_before = 0, min_quality_after = 0;
   double mean_quality_before = 0, mean_quality_after = 0;
