@@ -42,6 +42,11 @@ constexpr double wake_gain = 3e-3;
 constexpr int max_split_ring = 32;
 constexpr double split_floor = 1e-3;
 constexpr double relative_floor = 0.5;
+// Rounds of edge operations at the start of each round of the improvement: a round splits each
+// long edge once, and a front made at a limited anisotropy (remesh3d.cpp) leaves edges 10-20
+// times too long across the layers. remesh3d_bench, polar2: 96.0 % in range with 3, 95.4 %
+// with 1; polar1 90.4 % instead of 89.0 %.
+constexpr int edge_sweeps = 3;
 
 // x^(1/3) for x >= 0, to a few units in the last place: Kahan's bit estimate (within 4%)
 // and two of Halley's iterations (each cubes the error). std::cbrt took a fifth of the time.
@@ -110,7 +115,12 @@ class Improver {
     }
     for (int pass = 0; pass < o_.passes; ++pass) {
       std::size_t changes = 0;
-      if (edges) changes += edge_round();
+      if (edges)
+        for (int sweep = 0; sweep < edge_sweeps; ++sweep) {
+          const std::size_t made = edge_round();
+          changes += made;
+          if (made == 0) break;
+        }
       if (o_.swaps) changes += swap_round();
       if (o_.smoothing) changes += smooth_round();
       ++stats_.passes;
@@ -770,11 +780,12 @@ class Improver {
   // y around the edge but apart), every cell made is positive (exact) and of quality above
   // `floor` times the smallest it replaces, and no edge it makes is longer than `longest`.
   std::vector<Id> star_a_, star_b_, near_a_, near_b_;
-  bool collapse(Id c, Id a, Id b, double floor, double longest, std::vector<Id>& ids) {
-    if (fixed_[a]) return false;
+  bool collapse(Id c, Id a, Id b, double floor, double longest, std::vector<Id>& ids,
+                const Vec* to = nullptr) {
+    if (fixed_[a] || (to && fixed_[b])) return false;
     star_of(a, c, star_a_);
     star_of(b, c, star_b_);
-    if (star_a_.size() > 4 * max_split_ring) return false;
+    if (star_a_.size() > 4 * max_split_ring || star_b_.size() > 4 * max_split_ring) return false;
     auto vertices = [&](const std::vector<Id>& star, Id self, std::vector<Id>& out) {
       out.clear();
       for (Id d : star)
@@ -806,10 +817,31 @@ class Improver {
         return false;
     double old_worst = infinity;
     for (Id d : star_a_) old_worst = std::min(old_worst, q_[d]);
+    if (to)
+      for (Id d : star_b_) old_worst = std::min(old_worst, q_[d]);
+    // b at `to` while the plan is made (and kept there when it is carried out).
+    const Vec from = m_.point(b);
+    const Mat t_from = tv_[b];
+    if (to) {
+      m_.point(b) = *to;
+      tv_[b] = field_.transformation(*to, &where_[b]);
+    }
+    auto refuse = [&] {
+      if (to) m_.point(b) = from, tv_[b] = t_from;
+      return false;
+    };
     plan_.old.assign(star_a_.begin(), star_a_.end());
     plan_.made.clear();
     plan_.made_quality.clear();
     plan_.quality = infinity;
+    auto make = [&](const Tet& t) {
+      const double qu = quality(t);
+      if (!(qu > floor * old_worst)) return false;
+      plan_.made.push_back(t);
+      plan_.made_quality.push_back(qu);
+      plan_.quality = std::min(plan_.quality, qu);
+      return true;
+    };
     for (Id d : star_a_) {
       Tet t = cell(d);
       if (std::find(t.begin(), t.end(), b) != t.end()) continue;
@@ -820,24 +852,41 @@ class Improver {
           if (std::binary_search(ring_.begin(), ring_.end(), x) &&
               std::binary_search(ring_.begin(), ring_.end(), y) &&
               std::find(pairs.begin(), pairs.end(), std::pair<Id, Id>(x, y)) == pairs.end())
-            return false;
+            return refuse();
         }
-      const double qu = quality(t);
-      if (!(qu > floor * old_worst)) return false;
-      plan_.made.push_back(t);
-      plan_.made_quality.push_back(qu);
-      plan_.quality = std::min(plan_.quality, qu);
+      if (!make(t)) return refuse();
     }
+    // Moved, b changes the cells of its star that a is not in too.
+    if (to)
+      for (Id d : star_b_) {
+        const Tet t = cell(d);
+        if (std::find(t.begin(), t.end(), a) != t.end()) continue;
+        plan_.old.push_back(d);
+        if (!make(t)) return refuse();
+      }
     for (Id w : near_a_)
       if (w != b && !std::binary_search(near_b_.begin(), near_b_.end(), w) &&
           edge_length(b, w) > longest)
-        return false;
+        return refuse();
+    if (to)
+      for (Id w : near_b_)
+        if (w != a && edge_length(b, w) > longest) return refuse();
     for (const Tet& u : plan_.made)
-      if (!positive(u)) return false;
-    if (!closes(plan_)) return false;
+      if (!positive(u)) return refuse();
+    if (!closes(plan_)) return refuse();
     replace(plan_, ids);
     dead_[a] = 1;
     return true;
+  }
+
+  // Where neither end can go onto the other (an edge it would make too long, a cell too
+  // poor), both free ends go to the midpoint: a onto b, b moved there, its other cells
+  // changed too (as Mmg and Feflo.a place the merged vertex). remesh3d_bench: polar2 96.2 %
+  // in range instead of 96.0 %, its short interior edges 1 000 instead of 1 540; linear
+  // 99.2 % instead of 99.0 %.
+  bool collapse_to_midpoint(Id c, Id a, Id b, double longest, std::vector<Id>& ids) {
+    const Vec mid = 0.5 * (m_.point(a) + m_.point(b));
+    return collapse(c, a, b, relative_floor, longest, ids, &mid);
   }
 
   // Departure (edge operations): a long edge that cannot be split without making an edge
@@ -929,7 +978,8 @@ class Improver {
           ++made, ++stats_.long_removals;
         }
       } else if (collapse(e.c, e.a, e.b, relative_floor, longest, ids) ||
-                 collapse(e.c, e.b, e.a, relative_floor, longest, ids)) {
+                 collapse(e.c, e.b, e.a, relative_floor, longest, ids) ||
+                 collapse_to_midpoint(e.c, e.a, e.b, longest, ids)) {
         ++made, ++stats_.collapses;
       }
     }

@@ -39,7 +39,8 @@
 // Feflo.a) on interior edges, for meshes whose edges the front left off the unit length. A
 // split replaces the n tetrahedra around an edge a-b by the 2n with its midpoint m,
 // (a, m, p_i, p_i+1) and (m, b, p_i, p_i+1); a collapse of a onto b removes the cells around
-// a-b and puts b in a's place in the others, when the link condition holds. Each is made
+// a-b and puts b in a's place in the others, when the link condition holds (where neither end
+// can go onto the other, both free ends go to the midpoint). Each is made
 // only when every cell it makes is positive (exact) and of quality above half the smallest
 // it replaces (splits: and above 1e-3, and none of the new edges from m shorter than
 // collapse_below). A long edge whose split is refused for a short new edge is removed instead
@@ -83,8 +84,8 @@ struct Improve3Options {
   bool swaps = true;
   bool smoothing = true;
   // Edge operations in the metric, off at 0 (a departure, see below): at the start of each
-  // round, before the swaps, interior edges (not sides of boundary facets or of faces
-  // between regions) longer than `split_above` are split at their midpoint, longest first,
+  // round, before the swaps (up to 3 sweeps), interior edges (not sides of boundary facets or of
+  // faces between regions) longer than `split_above` are split at their midpoint, longest first,
   // and those shorter than `collapse_below` collapsed, shortest first: a free end goes onto
   // the other when no edge it makes is longer than `split_above` (sqrt 2 when splitting is
   // off). Lengths are metric lengths by Simpson's rule along the edge. These add and remove
