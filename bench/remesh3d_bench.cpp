@@ -18,6 +18,7 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -57,22 +58,29 @@ std::vector<Matrix<3>> sampled(const Mesh3& mesh, const SizeField<3>& field) {
 }
 
 // Where the edges off [1/sqrt2, sqrt2] are: on the boundary (sides of boundary facets) or
-// inside, short or long.
+// inside, short or long; of the long boundary ones, how many are on a line between two
+// markers (the cube's edges).
 void print_misses(const Mesh3& mesh, const SizeField<3>& field) {
-  std::set<std::pair<Id, Id>> boundary;
+  std::map<std::pair<Id, Id>, std::set<int>> boundary;  // boundary edge -> its facets' markers
   for (Id f = 0; f < mesh.num_facets(); ++f) {
     const auto v = mesh.facet(f);
-    for (int k = 0; k < 3; ++k) boundary.insert(std::minmax(v[k], v[(k + 1) % 3]));
+    for (int k = 0; k < 3; ++k)
+      boundary[std::minmax(v[k], v[(k + 1) % 3])].insert(mesh.facet_marker[f]);
   }
   std::size_t counts[2][2] = {};  // [boundary][long]
+  std::size_t long_on_lines = 0;
   Id hint = no_id;
   for (const auto& [a, b] : mesh_edges(mesh)) {
     const double l = edge_metric_length<3>(mesh.point(a), mesh.point(b), field, &hint);
     if (l >= 1 / std::sqrt(2.0) && l <= std::sqrt(2.0)) continue;
-    ++counts[boundary.count(std::minmax(a, b))][l > 1];
+    const auto it = boundary.find(std::minmax(a, b));
+    ++counts[it != boundary.end()][l > 1];
+    long_on_lines += it != boundary.end() && l > 1 && it->second.size() > 1;
   }
-  std::printf("    off range: inside %zu short, %zu long; on the boundary %zu short, %zu long\n",
-              counts[0][0], counts[0][1], counts[1][0], counts[1][1]);
+  std::printf(
+      "    off range: inside %zu short, %zu long; on the boundary %zu short, %zu long (%zu of "
+      "them between two markers)\n",
+      counts[0][0], counts[0][1], counts[1][0], counts[1][1], long_on_lines);
 }
 
 void print_times(const RemeshReport& r) {

@@ -104,6 +104,7 @@ class Improver {
     dirty_.assign(m_.num_verts(), 1);
     changed_.assign(m_.num_verts(), 1);
     dead_.assign(m_.num_verts(), 0);
+    touched_.assign(m_.num_verts(), 1);
   }
 
   Improve3Stats run() {
@@ -117,7 +118,7 @@ class Improver {
       std::size_t changes = 0;
       if (edges)
         for (int sweep = 0; sweep < edge_sweeps; ++sweep) {
-          const std::size_t made = edge_round();
+          const std::size_t made = edge_round(sweep == 0);
           changes += made;
           if (made == 0) break;
         }
@@ -251,7 +252,7 @@ class Improver {
                 m_.cell2vert.begin() + 4 * std::ptrdiff_t(ids[j]));
       if (!m_.cell_marker.empty()) m_.cell_marker[ids[j]] = marker;
       q_[ids[j]] = plan.made_quality[j];
-      for (Id v : plan.made[j]) dirty_[v] = changed_[v] = 1;
+      for (Id v : plan.made[j]) dirty_[v] = changed_[v] = touched_[v] = 1;
     }
     for (std::size_t j = 0; j < plan.made.size(); ++j)
       for (int i = 0; i < 4; ++i) {
@@ -489,8 +490,9 @@ class Improver {
   // on interior edges. The front places points itself and never needs them on metrics it
   // meshes; they repair where it was run on a limited metric or left edges off the unit.
 
-  std::vector<char> dead_;  // vertices removed by a collapse
-  std::vector<Mat> tv_;     // T at each vertex, for the edge lengths of a round
+  std::vector<char> dead_;     // vertices removed by a collapse
+  std::vector<char> touched_;  // vertices of cells made since the last list of edges
+  std::vector<Mat> tv_;        // T at each vertex, for the edge lengths of a round
 
   Id add_vertex(const Vec& x) {
     const Id v = m_.add_vertex(x);
@@ -498,6 +500,7 @@ class Improver {
     fixed_.push_back(0);
     dirty_.push_back(1);
     changed_.push_back(1);
+    touched_.push_back(1);
     dead_.push_back(0);
     tv_.push_back(field_.transformation(x, &where_.back()));
     return v;
@@ -508,6 +511,7 @@ class Improver {
     fixed_.pop_back();
     dirty_.pop_back();
     changed_.pop_back();
+    touched_.pop_back();
     dead_.pop_back();
     tv_.pop_back();
   }
@@ -524,21 +528,27 @@ class Improver {
     Id a, b, c;  // a < b, c a cell around it
   };
   // The edges whose metric length is above `above` (longest first; none when 0), then those
-  // below `below` (shortest first), each with a cell around it; T at every vertex into tv_.
-  // Boundary edges are among them: the split's ring walk and the collapse's free end
-  // reject them.
-  std::vector<Edge> edges_beyond(double above, double below) {
+  // below `below` (shortest first), each with a cell around it (the first by id); T at every
+  // vertex into tv_. Boundary edges are among them: the split's ring walk and the collapse's
+  // free end reject them. With `all` false (a later sweep of a round: no vertex moved but by
+  // the operations), only the edges with an end touched since the last list: what is done to
+  // an edge depends only on the cells around its ends, so an edge none of whose ends was
+  // touched would be refused again. touched_ is cleared for the next list.
+  std::vector<Edge> edges_beyond(double above, double below, bool all_edges) {
     tv_.resize(m_.num_verts());
-    for (Id v = 0; v < m_.num_verts(); ++v)
-      if (!dead_[v]) tv_[v] = field_.transformation(m_.point(v), &where_[v]);
+    if (all_edges)
+      for (Id v = 0; v < m_.num_verts(); ++v)
+        if (!dead_[v]) tv_[v] = field_.transformation(m_.point(v), &where_[v]);
     std::vector<Edge> all;
     for (Id c = 0; c < Id(q_.size()); ++c) {
       if (removed_[c]) continue;
       const Tet t = cell(c);
       for (int x = 0; x < 4; ++x)
         for (int y = x + 1; y < 4; ++y)
-          all.push_back({0, std::min(t[x], t[y]), std::max(t[x], t[y]), c});
+          if (all_edges || touched_[t[x]] || touched_[t[y]])
+            all.push_back({0, std::min(t[x], t[y]), std::max(t[x], t[y]), c});
     }
+    std::fill(touched_.begin(), touched_.end(), 0);
     std::sort(all.begin(), all.end(), [](const Edge& e, const Edge& f) {
       return e.a != f.a ? e.a < f.a : e.b != f.b ? e.b < f.b : e.c < f.c;
     });
@@ -962,12 +972,12 @@ class Improver {
   // One round of splits (longest first) and collapses (shortest first) of the edges off
   // [collapse_below, split_above]; an edge whose cell changed since the list was made waits
   // for the next round. Returns the operations made.
-  std::size_t edge_round() {
+  std::size_t edge_round(bool all_edges) {
     const double above = o_.split_above, below = o_.collapse_below;
     const double longest = above > 0 ? above : std::sqrt(2.0);
     std::vector<Id> ids;
     std::size_t made = 0;
-    for (const Edge& e : edges_beyond(above, below)) {
+    for (const Edge& e : edges_beyond(above, below, all_edges)) {
       if (!holds(e.c, e.a, e.b) || dead_[e.a] || dead_[e.b]) continue;
       if (above > 0 && e.length > above) {
         if (split(e.c, e.a, e.b, split_floor, ids) ||

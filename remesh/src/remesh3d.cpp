@@ -227,10 +227,15 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
     // with these operations instead of a new front at a limited anisotropy (polar 74-83 %,
     // falling pass after pass as its cells degrade). Long edges whose split is refused are
     // removed instead (edge removal inside, flips on flat boundaries): polar2 95.4 % instead
-    // of 92.5 %, polar1 89.0 % instead of 83.8 %, linear 99.0 %.
+    // of 92.5 %, polar1 89.0 % instead of 83.8 %, linear 99.0 % (4 rounds).
     improve.split_above = 1.45;
     improve.collapse_below = 0.7;
     improve.split_boundary = true;
+    // 8 rounds, not 4: with the edge operations each round moves the mesh nearer the metric
+    // where the front could not follow it. remesh3d_bench: polar1 91.95 % in range instead of
+    // 90.8 % (12 rounds: 92.3 %), polar2 96.8 % instead of 96.2 %, linear 99.3 % instead of
+    // 99.2 %, at about twice the improvement's time (7 s instead of 3.5 s a linear pass).
+    improve.passes = 8;
     const Improve3Stats improved = improve_mesh_3d(made.mesh, field, improve);
     report.boundary_sides = made.mesh.num_facets();
     report.swaps =
