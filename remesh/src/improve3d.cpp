@@ -530,10 +530,11 @@ class Improver {
   // The edges whose metric length is above `above` (longest first; none when 0), then those
   // below `below` (shortest first), each with a cell around it (the first by id); T at every
   // vertex into tv_. Boundary edges are among them: the split's ring walk and the collapse's
-  // free end reject them. With `all` false (a later sweep of a round: no vertex moved but by
-  // the operations), only the edges with an end touched since the last list: what is done to
-  // an edge depends only on the cells around its ends, so an edge none of whose ends was
-  // touched would be refused again. touched_ is cleared for the next list.
+  // free end reject them. With `all_edges` false (a later sweep of a round: no vertex moved but
+  // by the operations), only the edges with an end touched since the last list: what is done
+  // to an edge depends only on the cells around its ends, so an edge none of whose ends was
+  // touched would be refused again. An edge listed or not whose cells change later in the same
+  // sweep waits for the next one. touched_ is cleared for the next list.
   std::vector<Edge> edges_beyond(double above, double below, bool all_edges) {
     tv_.resize(m_.num_verts());
     if (all_edges)

@@ -407,14 +407,17 @@ TEST(Improve3d, ShortEdgesAreCollapsed) {
   // No collapse makes an edge longer than split_above; the swaps and the smoothing of the
   // last round may (their test is the quality), a few.
   EXPECT_LE(e1.longer, std::max(e0.longer, mesh_edges(mesh).size() / 200)) << e1.longer;
-  // Collapses alone (no splits to mend what they make): no edge made above sqrt 2.
+  // Collapses alone (no splits to mend what they make, no swaps or moves to lengthen edges):
+  // no edge made above sqrt 2.
   Mesh3 only = before;
   options.split_above = 0;
+  options.swaps = false;
+  options.smoothing = false;
   improve_mesh_3d(only, coarse, options);
   check_after_edge_operations(before, only);
   const InteriorEdges e2 = interior_edges(only, coarse, std::sqrt(2.0), 0.7);
   EXPECT_LT(e2.shorter, e0.shorter);
-  EXPECT_LE(e2.longer, mesh_edges(only).size() / 200) << e2.longer << " " << e2.longest;
+  EXPECT_LE(e2.longest, std::max(e0.longest, std::sqrt(2.0) * (1 + 1e-9))) << e2.longer;
 }
 
 // The area of the boundary facets of each marker.

@@ -114,9 +114,10 @@ TEST(Remesh3, FollowsTheLinearAnalyticMetric) {
     ASSERT_TRUE(check_mesh(mesh).ok());
     c = metric_conformity(mesh, *field);
   }
-  // Measured: 97.1% in range, mean 0.883, minimum 0.620 (95.4%, 0.871, 0.535 before the edge
-  // operations; 92.2%, 0.869, 0.461 before the sizes were calibrated, remesh3d.cpp).
-  EXPECT_GE(c.in_range_fraction(), 0.96);
+  // Measured: 97.4% in range, mean 0.884, minimum 0.544 (97.1%, 0.883, 0.620 before the
+  // long-edge removals, sweeps, midpoint collapses and 8 rounds; 95.4%, 0.871, 0.535 before the
+  // edge operations; 92.2%, 0.869, 0.461 before the sizes were calibrated, remesh3d.cpp).
+  EXPECT_GE(c.in_range_fraction(), 0.97);
   EXPECT_GE(c.mean_quality, 0.85);
   EXPECT_GT(c.min_quality, 0.4);
   EXPECT_GT(mesh.num_cells(), 3000u);

@@ -43,8 +43,8 @@
 // can go onto the other, both free ends go to the midpoint). Each is made
 // only when every cell it makes is positive (exact) and of quality above half the smallest
 // it replaces (splits: and above 1e-3, and none of the new edges from m shorter than
-// collapse_below). A long edge whose split is refused for a short new edge is removed instead
-// (edge removal, or on a flat boundary the flip of the edge in its plane) when every edge
+// collapse_below). A long edge whose split is refused (mostly for a short new edge) is removed
+// instead (edge removal, or on a flat boundary the flip of the edge in its plane) when every edge
 // that makes is shorter than it.
 //
 // What never changes: the boundary facets (facet2vert, facet_marker: same vertices, same
@@ -96,8 +96,9 @@ struct Improve3Options {
   // split_above applies also to boundary edges between two boundary facets of one marker in
   // one plane (exactly), when the midpoint lies in that plane exactly (as on the faces of a
   // box); each such facet is then split in two, the new vertex fixed. A long boundary edge
-  // that is not split is flipped in its plane (the two facets on it become the two on the
-  // other diagonal of their quadrilateral) when its ring allows. Curved boundaries, whose
+  // that is not split, between two facets of one marker in one plane to rounding, is flipped
+  // in that plane (the two facets on it become the two on the other diagonal of their
+  // quadrilateral) when its ring allows. Curved boundaries, whose
   // facets are not coplanar, are left as they are.
   bool split_boundary = false;
 };
