@@ -431,6 +431,19 @@ std::map<int, double> facet_areas(const Mesh3& m) {
   return area;
 }
 
+// What the edge operations on the boundary (split_boundary) keep: a valid mesh of the same
+// volume, and the same area of boundary facets per marker (the facets change).
+void check_boundary_operations(const Mesh3& before, const Mesh3& mesh) {
+  CheckOptions check;
+  check.expected_measure = check_mesh(before).cell_measure;
+  check.measure_tolerance = 1e-12;
+  const MeshCheck result = check_mesh(mesh, check);
+  EXPECT_TRUE(result.ok()) << result.summary();
+  const auto a0 = facet_areas(before), a1 = facet_areas(mesh);
+  ASSERT_EQ(a0.size(), a1.size());
+  for (const auto& [marker, area] : a0) EXPECT_NEAR(a1.at(marker), area, 1e-12 * area) << marker;
+}
+
 // With split_boundary, long edges between coplanar boundary facets (the box's sides; not the
 // ball cavities' facets) are split too: more facets, each marker's area and the volume the
 // same, the mesh valid.
@@ -448,16 +461,9 @@ TEST(Improve3d, FlatBoundaryEdgesAreSplit) {
   Mesh3 mesh = generated(1);
   const Mesh3 before = mesh;
   const Improve3Stats stats = improve_mesh_3d(mesh, fine, options);
-  CheckOptions check;
-  check.expected_measure = check_mesh(before).cell_measure;
-  check.measure_tolerance = 1e-12;
-  const MeshCheck result = check_mesh(mesh, check);
-  EXPECT_TRUE(result.ok()) << result.summary();
+  check_boundary_operations(before, mesh);
   EXPECT_GT(mesh.num_facets(), before.num_facets() + before.num_facets() / 4);
   EXPECT_GT(stats.splits, interior.splits);
-  const auto a0 = facet_areas(before), a1 = facet_areas(mesh);
-  ASSERT_EQ(a0.size(), a1.size());
-  for (const auto& [marker, area] : a0) EXPECT_NEAR(a1.at(marker), area, 1e-12 * area) << marker;
   // Fewer long boundary edges than without.
   auto long_boundary_edges = [&](const Mesh3& m) {
     std::set<std::pair<Id, Id>> sides;
@@ -488,16 +494,9 @@ TEST(Improve3d, LongEdgesThatCannotBeSplitAreRemoved) {
   Mesh3 mesh = generated(1);
   const Mesh3 before = mesh;
   const Improve3Stats stats = improve_mesh_3d(mesh, stretched, options);
-  CheckOptions check;
-  check.expected_measure = check_mesh(before).cell_measure;
-  check.measure_tolerance = 1e-12;
-  const MeshCheck result = check_mesh(mesh, check);
-  EXPECT_TRUE(result.ok()) << result.summary();
+  check_boundary_operations(before, mesh);
   EXPECT_GT(stats.long_removals, 0u);
   EXPECT_GT(stats.splits, 0u);
-  const auto a0 = facet_areas(before), a1 = facet_areas(mesh);
-  ASSERT_EQ(a0.size(), a1.size());
-  for (const auto& [marker, area] : a0) EXPECT_NEAR(a1.at(marker), area, 1e-12 * area) << marker;
   const InteriorEdges e0 = interior_edges(before, stretched, 1.45, 0.7);
   const InteriorEdges e1 = interior_edges(mesh, stretched, 1.45, 0.7);
   EXPECT_LT(e1.longer, e0.longer / 4) << e0.longer << " -> " << e1.longer;
