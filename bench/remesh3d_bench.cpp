@@ -99,10 +99,12 @@ int main(int argc, char** argv) {
   std::string only;
   double start = 0.1;
   bool speed = false;
+  std::vector<double> scales = {1.0, 2.0, 3.0};
   app.add_option("--passes", passes, "Remeshing passes per case (default 3)");
   app.add_option("--only", only, "Run one case: linear, polar1, polar2");
   app.add_option("--start", start, "Spacing of the initial uniform mesh (default 0.1)");
   app.add_flag("--speed", speed, "Time one remesh per 10^6 tetrahedra (linear, sizes / 1, 2, 3)");
+  app.add_option("--scales", scales, "With --speed: the divisors of the sizes (default 1 2 3)");
   CLI11_PARSE(app, argc, argv);
   bench::keep_freed_memory();
   const Mesh3 initial = unit_cube(start);
@@ -112,7 +114,7 @@ int main(int argc, char** argv) {
   if (speed) {
     std::printf("\n%-8s %12s %10s %10s %14s\n", "scale", "tetrahedra", "vertices", "seconds",
                 "s per 10^6 tets");
-    for (double scale : {1.0, 2.0, 3.0}) {
+    for (double scale : scales) {
       const auto field = analytic_metric_3d("linear", scale);
       RemeshOptions options;
       options.metric_fields = false;

@@ -120,6 +120,7 @@ BackgroundMesh<Dim>::BackgroundMesh(SimplexMesh<Dim> mesh, std::vector<NodalMetr
   if (!boundary_.empty())
     typical_facet_size_ = std::max(size_sum / double(boundary_.size()), 1e-300);
   typical_cell_size_ = std::max(cell_size_sum / double(mesh_.num_cells()), 1e-300);
+  snap_distance2_ = 1e-18 * typical_facet_size_ * typical_facet_size_;
 }
 
 template <int Dim>
@@ -182,7 +183,8 @@ typename BackgroundMesh<Dim>::Location BackgroundMesh<Dim>::finish(const Vector<
 }
 
 template <int Dim>
-Id BackgroundMesh<Dim>::walk(const Vector<Dim>& x, Id c, int& steps) const {
+Id BackgroundMesh<Dim>::walk(const Vector<Dim>& x, Id c, int& steps,
+                             std::pair<Id, int>* left) const {
   // Cross a facet that has x on its far side; the facet tried first rotates with the step so
   // that the walk cannot cycle for long in a mesh that is not Delaunay.
   static constexpr int max_steps = 512;
@@ -198,7 +200,10 @@ Id BackgroundMesh<Dim>::walk(const Vector<Dim>& x, Id c, int& steps) const {
     }
     if (exit < 0) return c;
     const Id next = cell2cell_[std::size_t(c) * (Dim + 1) + exit];
-    if (next == no_id) return no_id;  // left the mesh: x is outside, or beyond a concave part
+    if (next == no_id) {  // left the mesh: x is outside, or beyond a concave part
+      if (left) *left = {c, exit};
+      return no_id;
+    }
     c = next;
   }
   return no_id;
@@ -230,6 +235,34 @@ Id BackgroundMesh<Dim>::nearby_cell(const Vector<Dim>& x) const {
 template <int Dim>
 typename BackgroundMesh<Dim>::Location BackgroundMesh<Dim>::locate(const Vector<Dim>& x,
                                                                    Id* hint) const {
+  return locate(x, hint, false);
+}
+
+template <int Dim>
+double BackgroundMesh<Dim>::closest_on_facet(const Vector<Dim>& x, Id c, int i,
+                                             std::array<double, Dim + 1>& w) const {
+  const auto& local = SimplexNumbering<Dim>::facet[i];
+  const auto cv = mesh_.cell(c);
+  w = {};
+  Vector<Dim> y;
+  if constexpr (Dim == 2) {
+    const auto s = closest_on_segment<2>(x, mesh_.point(cv[local[0]]), mesh_.point(cv[local[1]]));
+    w[local[0]] = s[0];
+    w[local[1]] = s[1];
+    y = s[0] * mesh_.point(cv[local[0]]) + s[1] * mesh_.point(cv[local[1]]);
+  } else {
+    const auto s = closest_on_triangle<3>(x, mesh_.point(cv[local[0]]), mesh_.point(cv[local[1]]),
+                                          mesh_.point(cv[local[2]]));
+    for (int k = 0; k < 3; ++k) w[local[k]] = s[k];
+    y = s[0] * mesh_.point(cv[local[0]]) + s[1] * mesh_.point(cv[local[1]]) +
+        s[2] * mesh_.point(cv[local[2]]);
+  }
+  return (y - x).squaredNorm();
+}
+
+template <int Dim>
+typename BackgroundMesh<Dim>::Location BackgroundMesh<Dim>::locate(const Vector<Dim>& x, Id* hint,
+                                                                   bool snap) const {
   int steps = 0;
   // A hint far from x (a caller that jumps about: candidates sorted by length, not by place)
   // would cost a long walk: the tree search is cheaper beyond some 16 typical cells.
@@ -237,10 +270,23 @@ typename BackgroundMesh<Dim>::Location BackgroundMesh<Dim>::locate(const Vector<
                     (mesh_.point(mesh_.cell(*hint)[0]) - x).squaredNorm() <
                         256 * typical_cell_size_ * typical_cell_size_;
   if (near) {
-    const Id c = walk(x, *hint, steps);
+    std::pair<Id, int> left{no_id, 0};
+    const Id c = walk(x, *hint, steps, snap ? &left : nullptr);
     if (c != no_id) {
       *hint = c;
       return finish(x, c, steps);
+    }
+    // A point a rounding error outside (a boundary point of another mesh of the same domain,
+    // mapped from a chart): the nearest point of the facet the walk left by, instead of the
+    // searches below. For size queries only (snap): the nearest boundary point may be on
+    // another facet, by no more than that distance.
+    Location loc;
+    if (left.first != no_id &&
+        closest_on_facet(x, left.first, left.second, loc.weights) <= snap_distance2_) {
+      loc.cell = left.first;
+      loc.walk_steps = steps;
+      *hint = loc.cell;
+      return loc;
     }
   }
   if (x.allFinite()) {
@@ -296,24 +342,8 @@ typename BackgroundMesh<Dim>::Location BackgroundMesh<Dim>::nearest_on_boundary(
     }
     boundary_tree_.overlapping(lo, hi, [&](Id b) {
       const auto [c, i] = boundary_[b];
-      const auto& local = SimplexNumbering<Dim>::facet[i];
-      const auto cv = mesh_.cell(c);
-      std::array<double, Dim + 1> w{};
-      Vector<Dim> y;
-      if constexpr (Dim == 2) {
-        const auto s =
-            closest_on_segment<2>(x, mesh_.point(cv[local[0]]), mesh_.point(cv[local[1]]));
-        w[local[0]] = s[0];
-        w[local[1]] = s[1];
-        y = s[0] * mesh_.point(cv[local[0]]) + s[1] * mesh_.point(cv[local[1]]);
-      } else {
-        const auto s = closest_on_triangle<3>(x, mesh_.point(cv[local[0]]),
-                                              mesh_.point(cv[local[1]]), mesh_.point(cv[local[2]]));
-        for (int k = 0; k < 3; ++k) w[local[k]] = s[k];
-        y = s[0] * mesh_.point(cv[local[0]]) + s[1] * mesh_.point(cv[local[1]]) +
-            s[2] * mesh_.point(cv[local[2]]);
-      }
-      const double d2 = (y - x).squaredNorm();
+      std::array<double, Dim + 1> w;
+      const double d2 = closest_on_facet(x, c, i, w);
       if (d2 < best_d2 || (d2 == best_d2 && c < best.cell)) {
         best_d2 = d2;
         best.cell = c;
@@ -332,7 +362,7 @@ typename BackgroundMesh<Dim>::Location BackgroundMesh<Dim>::nearest_on_boundary(
 template <int Dim>
 Matrix<Dim> BackgroundMesh<Dim>::transformation(const Vector<Dim>& x, Interpolation mode,
                                                 Id* hint) const {
-  const Location loc = locate(x, hint);
+  const Location loc = locate(x, hint, true);
   std::array<const NodalMetric<Dim>*, Dim + 1> nodes;
   for (int k = 0; k <= Dim; ++k) nodes[k] = &nodal_[mesh_.cell(loc.cell)[k]];
   return interpolate<Dim>(nodes, loc.weights, mode);

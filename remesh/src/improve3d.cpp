@@ -97,6 +97,11 @@ class Improver {
     o_.max_ring_size = std::clamp(o_.max_ring_size, 3, max_ring);
     n_ = cell_neighbours(m_);
     where_.assign(m_.num_verts(), no_id);
+    tv_.resize(m_.num_verts());
+    for (Id v = 0; v < m_.num_verts(); ++v) {
+      if (v > 0) where_[v] = where_[v - 1];  // consecutive vertices are mostly near each other
+      tv_[v] = field_.transformation(m_.point(v), &where_[v]);
+    }
     removed_.assign(m_.num_cells(), 0);
     q_.resize(m_.num_cells());
     for (Id c = 0; c < m_.num_cells(); ++c) q_[c] = quality(cell(c));
@@ -143,6 +148,7 @@ class Improver {
   std::vector<char> removed_;  // cells removed by an operation (their ids are in free_)
   std::vector<Id> free_;
   std::vector<Id> where_;  // per vertex: the size field's hint of the last query there
+  std::vector<Mat> tv_;    // per vertex: T there, kept as vertices move and are made
   std::vector<char> fixed_;
   // Vertices whose star changed since they were last smoothed (all at first): only these are
   // looked at by the next smoothing round. changed_: the same since the last topological
@@ -165,12 +171,25 @@ class Improver {
     return 3;
   }
 
-  // The mean ratio of t mapped by T at its centroid.
-  double quality(const Tet& t) {
+  // T of a cell: the mean of T at its vertices (tv_), that is T's components interpolated
+  // linearly to the centroid (17.3.9). Departure from the size field's own interpolation (a
+  // query at the centroid, log-Euclidean on a background mesh): the quality of a candidate
+  // cell then costs no query; the queries took 70 % of the improvement (remesh3d_bench
+  // --speed, linear).
+  Mat cell_transformation(const Tet& t) const {
+    return 0.25 * (tv_[t[0]] + tv_[t[1]] + tv_[t[2]] + tv_[t[3]]);
+  }
+  // The mean ratio of t mapped by its T.
+  double quality(const Tet& t) const {
     const Vec p0 = m_.point(t[0]);
     const Vec e1 = m_.point(t[1]) - p0, e2 = m_.point(t[2]) - p0, e3 = m_.point(t[3]) - p0;
-    const Mat tm = field_.transformation(p0 + 0.25 * (e1 + e2 + e3), &where_[t[0]]);
+    const Mat tm = cell_transformation(t);
     return mean_ratio(tm * e1, tm * e2, tm * e3);
+  }
+  // Moves v to x, with T there.
+  void place(Id v, const Vec& x) {
+    m_.point(v) = x;
+    tv_[v] = field_.transformation(x, &where_[v]);
   }
   bool positive(const Tet& t) const {
     return predicates::orient3d(p(t[0]), p(t[1]), p(t[2]), p(t[3])) > 0;
@@ -492,11 +511,12 @@ class Improver {
 
   std::vector<char> dead_;     // vertices removed by a collapse
   std::vector<char> touched_;  // vertices of cells made since the last list of edges
-  std::vector<Mat> tv_;        // T at each vertex, for the edge lengths of a round
 
-  Id add_vertex(const Vec& x) {
+  // A vertex at x, its size query starting from the cell found for `near`.
+  Id add_vertex(const Vec& x, Id near) {
+    const Id hint = where_[near];
     const Id v = m_.add_vertex(x);
-    where_.push_back(no_id);
+    where_.push_back(hint);
     fixed_.push_back(0);
     dirty_.push_back(1);
     changed_.push_back(1);
@@ -529,17 +549,13 @@ class Improver {
   };
   // The edges whose metric length is above `above` (longest first; none when 0), then those
   // below `below` (shortest first), each with a cell around it (the first by id); T at every
-  // vertex into tv_. Boundary edges are among them: the split's ring walk and the collapse's
+  // vertex is in tv_. Boundary edges are among them: the split's ring walk and the collapse's
   // free end reject them. With `all_edges` false (a later sweep of a round: no vertex moved but
   // by the operations), only the edges with an end touched since the last list: what is done
   // to an edge depends only on the cells around its ends, so an edge none of whose ends was
   // touched would be refused again. An edge listed or not whose cells change later in the same
   // sweep waits for the next one. touched_ is cleared for the next list.
   std::vector<Edge> edges_beyond(double above, double below, bool all_edges) {
-    tv_.resize(m_.num_verts());
-    if (all_edges)
-      for (Id v = 0; v < m_.num_verts(); ++v)
-        if (!dead_[v]) tv_[v] = field_.transformation(m_.point(v), &where_[v]);
     std::vector<Edge> all;
     for (Id c = 0; c < Id(q_.size()); ++c) {
       if (removed_[c]) continue;
@@ -584,7 +600,7 @@ class Improver {
     double old_worst = infinity;
     for (Id r : ring_cells_) old_worst = std::min(old_worst, q_[r]);
     floor = std::max(floor, relative_floor * old_worst);
-    const Id m = add_vertex(0.5 * (m_.point(a) + m_.point(b)));
+    const Id m = add_vertex(0.5 * (m_.point(a) + m_.point(b)), a);
     // Not when it would make an edge shorter than collapse_below: far from the unit length,
     // splits that make short sides as they remove long ones leave the mesh no closer to the
     // metric (polar2 of remesh3d_bench: 92 % in range with this test, 83 % without).
@@ -688,7 +704,7 @@ class Improver {
     double old_worst = infinity;
     for (Id r : ring_cells_) old_worst = std::min(old_worst, q_[r]);
     floor = std::max(floor, relative_floor * old_worst);
-    const Id m = add_vertex(0.5 * (m_.point(a) + m_.point(b)));
+    const Id m = add_vertex(0.5 * (m_.point(a) + m_.point(b)), a);
     auto reject = [&] {
       drop_last_vertex();
       return false;
@@ -790,11 +806,14 @@ class Improver {
   // neighbours of a and b are the vertices around the edge, and no face b-x-y it makes has x,
   // y around the edge but apart), every cell made is positive (exact) and of quality above
   // `floor` times the smallest it replaces, and no edge it makes is longer than `longest`.
+  // With `on_plane`, a may be a boundary vertex inside a flat face (flat_star): a-b is then a
+  // boundary edge, the two facets on it go and a's other facets take b in a's place.
   std::vector<Id> star_a_, star_b_, near_a_, near_b_;
   bool collapse(Id c, Id a, Id b, double floor, double longest, std::vector<Id>& ids,
-                const Vec* to = nullptr) {
-    if (fixed_[a] || (to && fixed_[b])) return false;
+                const Vec* to = nullptr, bool on_plane = false) {
+    if ((fixed_[a] && !on_plane) || (to && fixed_[b])) return false;
     star_of(a, c, star_a_);
+    if (on_plane && !flat_star(a, b)) return false;
     star_of(b, c, star_b_);
     if (star_a_.size() > 4 * max_split_ring || star_b_.size() > 4 * max_split_ring) return false;
     auto vertices = [&](const std::vector<Id>& star, Id self, std::vector<Id>& out) {
@@ -884,10 +903,90 @@ class Improver {
         if (w != a && edge_length(b, w) > longest) return refuse();
     for (const Tet& u : plan_.made)
       if (!positive(u)) return refuse();
-    if (!closes(plan_)) return refuse();
-    replace(plan_, ids);
+    if (on_plane) {
+      come_.clear();
+      for (std::array<Id, 3> f : plane_faces_)
+        if (std::find(f.begin(), f.end(), b) == f.end()) {
+          std::replace(f.begin(), f.end(), a, b);
+          come_.push_back(sorted(f[0], f[1], f[2]));
+        }
+      if (!closes(plan_, plane_faces_, come_)) return refuse();
+      plan_.boundary = true;
+      replace(plan_, ids);
+      plan_.boundary = false;
+      // The facets on a-b go (the later first: the last facet takes the place of each), the
+      // others take b in a's place, in their own orientation.
+      std::sort(plane_facets_.begin(), plane_facets_.end(), std::greater<>());
+      for (const Id f : plane_facets_) {
+        Id* v = &m_.facet2vert[3 * std::size_t(f)];
+        facet_index_.erase(sorted(v[0], v[1], v[2]));
+        if (std::find(v, v + 3, b) != v + 3) {
+          remove_facet(f);
+        } else {
+          std::replace(v, v + 3, a, b);
+          facet_index_[sorted(v[0], v[1], v[2])] = f;
+        }
+      }
+    } else {
+      if (!closes(plan_)) return refuse();
+      replace(plan_, ids);
+    }
     dead_[a] = 1;
     return true;
+  }
+
+  // Whether the boundary vertex a lies inside one flat face: its cells (star_a_) of one
+  // region, its boundary faces all listed facets of one marker in one plane (to rounding, as
+  // flat()), two of them on the edge a-b (unless b is no_id). Their sorted vertices into
+  // plane_faces_, their ids into plane_facets_, the plane's unit normal into plane_normal_.
+  std::vector<std::array<Id, 3>> plane_faces_, come_;
+  std::vector<Id> plane_facets_;
+  Vec plane_normal_;
+  bool flat_star(Id a, Id b) {
+    plane_faces_.clear();
+    plane_facets_.clear();
+    const int marker = m_.marker_of_cell(star_a_[0]);
+    int on_edge = 0;
+    for (Id d : star_a_) {
+      if (m_.marker_of_cell(d) != marker) return false;
+      const int l = local(d, a);
+      const Id* v = &m_.cell2vert[4 * std::size_t(d)];
+      for (int i = 0; i < 4; ++i) {
+        if (i == l || n_[4 * std::size_t(d) + i] != no_id) continue;
+        const auto face = sorted(v[facet_of[i][0]], v[facet_of[i][1]], v[facet_of[i][2]]);
+        const Id f = facet_id(face[0], face[1], face[2]);
+        if (f == no_id || m_.facet_marker[f] !=
+                              m_.facet_marker[plane_facets_.empty() ? f : plane_facets_.front()])
+          return false;
+        plane_faces_.push_back(face);
+        plane_facets_.push_back(f);
+        on_edge += std::find(face.begin(), face.end(), b) != face.end();
+      }
+    }
+    if (plane_faces_.empty() || (b != no_id && on_edge != 2)) return false;
+    const auto& f0 = plane_faces_.front();
+    const Vec o = m_.point(f0[0]);
+    const Vec n = (m_.point(f0[1]) - o).cross(m_.point(f0[2]) - o);
+    for (const auto& f : plane_faces_)
+      for (Id w : f) {
+        const Vec d = m_.point(w) - o;
+        if (std::abs(n.dot(d)) > 1e-12 * n.norm() * d.norm()) return false;
+      }
+    plane_normal_ = n.normalized();
+    return true;
+  }
+
+  // Drops facet f: the last facet takes its place (f's key is already out of facet_index_).
+  void remove_facet(Id f) {
+    const Id last = m_.num_facets() - 1;
+    if (f != last) {
+      const Id* w = &m_.facet2vert[3 * std::size_t(last)];
+      facet_index_[sorted(w[0], w[1], w[2])] = f;
+      std::copy(w, w + 3, m_.facet2vert.begin() + 3 * std::ptrdiff_t(f));
+      m_.facet_marker[f] = m_.facet_marker[last];
+    }
+    m_.facet2vert.resize(3 * std::size_t(last));
+    m_.facet_marker.resize(last);
   }
 
   // Where neither end can go onto the other (an edge it would make too long, a cell too
@@ -990,7 +1089,10 @@ class Improver {
         }
       } else if (collapse(e.c, e.a, e.b, relative_floor, longest, ids) ||
                  collapse(e.c, e.b, e.a, relative_floor, longest, ids) ||
-                 collapse_to_midpoint(e.c, e.a, e.b, longest, ids)) {
+                 collapse_to_midpoint(e.c, e.a, e.b, longest, ids) ||
+                 (o_.split_boundary &&
+                  (collapse(e.c, e.a, e.b, relative_floor, longest, ids, nullptr, true) ||
+                   collapse(e.c, e.b, e.a, relative_floor, longest, ids, nullptr, true)))) {
         ++made, ++stats_.collapses;
       }
     }
@@ -1036,7 +1138,7 @@ class Improver {
   // below `floor` (the smallest is then -infinity).
   std::vector<double> quality_at_, quality_moved_, quality_t1_;
   std::pair<double, double> star_quality(Id v, const Vec& x, double floor = 0) {
-    m_.point(v) = x;
+    place(v, x);
     const Id first = star_offsets_[v], last = star_offsets_[v + 1];
     quality_at_.resize(last - first);
     double worst = infinity, inverse_sum = 0;
@@ -1050,9 +1152,9 @@ class Improver {
     return {worst, inverse_sum};
   }
 
-  // The descent direction of F = sum of 1/q over the star (T of each cell held at its
-  // centroid), in the metric of the star's first cell: -M^-1 grad F, M = T^T T. Also the mean
-  // metric length of the sides at v, into `length`.
+  // The descent direction of F = sum of 1/q over the star (T of each cell held), in the metric of
+  // the star's first cell: -M^-1 grad F, M = T^T T. Also the mean metric length of the sides at v,
+  // into `length`.
   Vec descent(Id v, double& length, Mat& t0) {
     Vec minus_gradient = Vec::Zero();
     t0 = Mat::Identity();
@@ -1061,8 +1163,7 @@ class Improver {
     for (Id j = star_offsets_[v]; j < star_offsets_[v + 1]; ++j) {
       const Id c = star_cells_[j];
       const Tet t = cell(c);
-      const Vec x = 0.25 * (m_.point(t[0]) + m_.point(t[1]) + m_.point(t[2]) + m_.point(t[3]));
-      const Mat tm = field_.transformation(x, &where_[v]);
+      const Mat tm = cell_transformation(t);
       if (j == star_offsets_[v]) t0 = tm;
       std::array<Vec, 4> y;
       for (int k = 0; k < 4; ++k) y[k] = tm * m_.point(t[k]);
@@ -1096,39 +1197,69 @@ class Improver {
   // rising by min_gain at least: the neighbours' centroid (the spring smoothing of 17.3.12)
   // first, then line searches along the descent direction (a step of 0.1 of the sides'
   // length, then the parabola's minimum through it). Returns whether v moved.
-  bool smooth_vertex(Id v) {
+  //
+  // Departure (with split_boundary): a boundary vertex inside one flat face (flat_star) moves
+  // in its plane, to the centroid of its neighbours on the face and along the descent
+  // direction constrained to the plane (the steepest descent in the metric among directions
+  // in it). Its facets stay in the plane, to rounding; an exact plane such as x = 0 stays
+  // exact, the moves having no component across it.
+  bool smooth_vertex(Id v, bool on_plane = false) {
     const Id first = star_offsets_[v], last = star_offsets_[v + 1];
     if (first == last) return false;
     const Vec start = m_.point(v);
+    const Vec n = plane_normal_;
+    auto in_plane = [&](Vec d) {
+      if (on_plane) d -= n * n.dot(d);
+      return d;
+    };
     double worst = infinity, inverse_sum = 0;
     for (Id j = first; j < last; ++j) {
       const double q = q_[star_cells_[j]];
       worst = std::min(worst, q);
       inverse_sum += q > 0 ? 1 / q : infinity;
     }
+    // The best place so far and T there (tv_[v] follows each place tried).
     Vec at = start;
+    const Mat start_t = tv_[v];
+    Mat at_t = start_t;
+    auto back_to = [&](const Vec& x, const Mat& t) { m_.point(v) = x, tv_[v] = t; };
     bool moved = false;
     const double start_sum = inverse_sum;
     auto accept = [&](const Vec& x) {
       const auto [w, f] = star_quality(v, x, worst + o_.min_gain);
       if (!(w > worst + o_.min_gain) || !(f < inverse_sum)) return false;
-      worst = w, inverse_sum = f, at = x, moved = true;
+      worst = w, inverse_sum = f, at = x, at_t = tv_[v], moved = true;
       quality_moved_.assign(quality_at_.begin(), quality_at_.end());
       return true;
     };
     // The spring position: the centroid of the neighbours, each counted once per cell of the
     // star it shares with v (so by the cells around its side with v).
     Vec centroid = Vec::Zero();
-    for (Id j = first; j < last; ++j)
-      for (int k = 0; k < 4; ++k)
-        centroid += m_.point(m_.cell2vert[4 * std::size_t(star_cells_[j]) + k]);
-    centroid = (centroid - double(last - first) * start) / double(3 * (last - first));
+    if (on_plane) {  // on the face: the neighbours on it, each once per facet
+      for (const auto& f : plane_faces_)
+        for (Id w : f)
+          if (w != v) centroid += m_.point(w);
+      centroid = start + in_plane(centroid / double(2 * plane_faces_.size()) - start);
+    } else {
+      for (Id j = first; j < last; ++j)
+        for (int k = 0; k < 4; ++k)
+          centroid += m_.point(m_.cell2vert[4 * std::size_t(star_cells_[j]) + k]);
+      centroid = (centroid - double(last - first) * start) / double(3 * (last - first));
+    }
     accept(centroid);
-    m_.point(v) = at;
+    back_to(at, at_t);
     for (int step = 0; step < o_.smoothing_steps; ++step) {
       double length = 0;
       Mat t0;
-      const Vec d = descent(v, length, t0);
+      Vec d = descent(v, length, t0);
+      if (on_plane) {
+        // min grad F . d + d^T M d / 2 with n . d = 0: d = d0 - (n . d0) / (n . w) w, w = M^-1 n
+        // (d0 = -M^-1 grad F, descent()'s); then with no component across the plane.
+        const Mat inverse = t0.inverse();
+        const Vec w = inverse * (inverse.transpose() * n);
+        if (!(std::abs(n.dot(w)) > 0)) break;
+        d = in_plane(d - (n.dot(d) / n.dot(w)) * w);
+      }
       // The slope of F along d's direction, per metric unit: |t0 d| (d = -M^-1 grad F).
       const double metric = (t0 * d).norm();
       if (!(metric > 0) || !(length > 0)) break;
@@ -1142,6 +1273,7 @@ class Improver {
         at_t1 = star_quality(v, origin + t1 * u);
       }
       if (at_t1.second == infinity) break;
+      const Mat t1_t = tv_[v];
       const bool t1_better = at_t1.first > worst + o_.min_gain && at_t1.second < inverse_sum;
       if (t1_better) quality_t1_.assign(quality_at_.begin(), quality_at_.end());
       // Then the minimum of the parabola F(t) ~ F(0) - g t + h t^2 / 2 through F(t1).
@@ -1153,24 +1285,25 @@ class Improver {
         const double limit = t1_better ? std::min(inverse_sum, at_t1.second) : inverse_sum;
         const auto [w, f] = star_quality(v, origin + tstar * u, worst + o_.min_gain);
         if (w > worst + o_.min_gain && f < limit) {
-          worst = w, inverse_sum = f, at = origin + tstar * u, better = true;
+          worst = w, inverse_sum = f, at = origin + tstar * u, at_t = tv_[v], better = true;
           quality_moved_.assign(quality_at_.begin(), quality_at_.end());
         }
       }
       if (!better && t1_better) {
-        worst = at_t1.first, inverse_sum = at_t1.second, at = origin + t1 * u, better = true;
+        worst = at_t1.first, inverse_sum = at_t1.second, at = origin + t1 * u, at_t = t1_t;
+        better = true;
         quality_moved_.swap(quality_t1_);
       }
-      m_.point(v) = at;
+      back_to(at, at_t);
       if (!better) break;
       moved = true;
     }
-    m_.point(v) = at;
+    back_to(at, at_t);
     if (!moved) return false;
     // Exact orientation of the star at the new place.
     for (Id j = first; j < last; ++j)
       if (!positive(cell(star_cells_[j]))) {
-        m_.point(v) = start;
+        back_to(start, start_t);
         return false;
       }
     // A move that lowers F by less than wake_gain (relative) does not make its neighbours
@@ -1192,7 +1325,9 @@ class Improver {
     build_stars();
     std::vector<std::pair<double, Id>> order;
     for (Id v = 0; v < m_.num_verts(); ++v) {
-      if (fixed_[v] || !dirty_[v] || star_offsets_[v] == star_offsets_[v + 1]) continue;
+      if ((fixed_[v] && !o_.split_boundary) || !dirty_[v] ||
+          star_offsets_[v] == star_offsets_[v + 1])
+        continue;
       double worst = infinity;
       for (Id j = star_offsets_[v]; j < star_offsets_[v + 1]; ++j)
         worst = std::min(worst, q_[star_cells_[j]]);
@@ -1202,7 +1337,13 @@ class Improver {
     std::size_t moves = 0;
     for (const auto& [worst, v] : order) {
       dirty_[v] = 0;
-      moves += smooth_vertex(v);
+      if (!fixed_[v]) {
+        moves += smooth_vertex(v);
+      } else {
+        star_a_.assign(star_cells_.begin() + star_offsets_[v],
+                       star_cells_.begin() + star_offsets_[v + 1]);
+        if (flat_star(v, no_id)) moves += smooth_vertex(v, true);
+      }
     }
     stats_.moves += moves;
     return moves;

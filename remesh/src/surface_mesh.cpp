@@ -269,11 +269,12 @@ Mesh3 mesh_surfaces(const Geometry3& g, const SizeField<3>& field, const MeshLim
 SurfaceQuality surface_quality(const Mesh3& surface, const SizeField<3>& field) {
   SurfaceQuality q;
   std::vector<std::pair<Id, Id>> edges;
+  Id hint = no_id;  // the last cell found: the facets and edges come in order, near each other
   for (Id f = 0; f < surface.num_facets(); ++f) {
     const auto t = surface.facet(f);
     for (int k = 0; k < 3; ++k) edges.emplace_back(std::minmax(t[k], t[(k + 1) % 3]));
     const Vector<3> c = (surface.point(t[0]) + surface.point(t[1]) + surface.point(t[2])) / 3;
-    const Matrix<3> tc = field.transformation(c);
+    const Matrix<3> tc = field.transformation(c, &hint);
     for (int k = 0; k < 3; ++k) {
       const Vector<3> a = tc * (surface.point(t[(k + 1) % 3]) - surface.point(t[k]));
       const Vector<3> b = tc * (surface.point(t[(k + 2) % 3]) - surface.point(t[k]));
@@ -286,9 +287,9 @@ SurfaceQuality surface_quality(const Mesh3& surface, const SizeField<3>& field) 
   std::size_t good = 0;
   for (const auto& [a, b] : edges) {
     const Vector<3> pa = surface.point(a), pb = surface.point(b), v = pb - pa;
-    const double l = ((field.transformation(pa) * v).norm() +
-                      4 * (field.transformation(0.5 * (pa + pb)) * v).norm() +
-                      (field.transformation(pb) * v).norm()) /
+    const double l = ((field.transformation(pa, &hint) * v).norm() +
+                      4 * (field.transformation(0.5 * (pa + pb), &hint) * v).norm() +
+                      (field.transformation(pb, &hint) * v).norm()) /
                      6;
     if (l >= std::sqrt(0.5) && l <= std::sqrt(2.0)) ++good;
   }

@@ -7,6 +7,8 @@
 #include <aftmesh/metric/mesh_control.hpp>
 #include <aftmesh/metric/sources.hpp>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <random>
 
 #include "structured_mesh.hpp"
@@ -135,6 +137,61 @@ TEST(BackgroundMesh, Locate3dAgainstBruteForce) {
   Mesh3 m = test::cube_mesh(5);
   test::jiggle(m, 0.03, 4);
   locate_against_brute_force(m, 3000, 5);
+}
+
+// Size queries at points a rounding error outside the mesh (the boundary points of a mesh of
+// the same domain made in a chart) take the value at the nearest point of the facet the walk
+// from the hint leaves by, without the searches: the same value as the nearest boundary point's.
+template <int Dim>
+void rounding_outside_takes_the_nearest_facet_point(const SimplexMesh<Dim>& input) {
+  const BackgroundMesh<Dim> bg(input, linear_nodal(input));
+  const SimplexMesh<Dim>& m = bg.mesh();
+  int checked = 0;
+  for (const auto& f : boundary_facets(m)) {
+    Vector<Dim> c = Vector<Dim>::Zero();
+    for (Id v : f) c += m.point(v) / Dim;
+    // The facet's normal, and the side on which no cell holds the point.
+    Vector<Dim> n;
+    if constexpr (Dim == 2) {
+      const Vector<2> e = m.point(f[1]) - m.point(f[0]);
+      n = Vector<2>(-e.y(), e.x()).normalized();
+    } else {
+      n = (m.point(f[1]) - m.point(f[0])).cross(m.point(f[2]) - m.point(f[0])).normalized();
+    }
+    const double size = (m.point(f[1]) - m.point(f[0])).norm();
+    Vector<Dim> x = c + 1e-12 * size * n;
+    bool contained = false;
+    for (Id d = 0; d < m.num_cells() && !contained; ++d)
+      contained = where(m, d, x) != predicates::Location::outside;
+    if (contained) x = c - 1e-12 * size * n;
+    // The hint: the cell on the facet.
+    Id hint = no_id;
+    for (Id d = 0; d < m.num_cells() && hint == no_id; ++d) {
+      const auto cv = m.cell(d);
+      bool all = true;
+      for (Id v : f) all = all && std::find(cv.begin(), cv.end(), v) != cv.end();
+      if (all) hint = d;
+    }
+    ASSERT_NE(hint, no_id);
+    const Matrix<Dim> t = bg.transformation(x, Interpolation::linear_transformation, &hint);
+    ASSERT_LT((t - linear_t<Dim>(c)).norm(), 1e-10 * t.norm()) << "facet centre " << c.transpose();
+    // The exact location is unchanged: outside, at the nearest point.
+    const auto loc = bg.locate(x);
+    ASSERT_FALSE(loc.inside);
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
+}
+
+TEST(BackgroundMesh, RoundingOutsideTakesTheNearestFacetPoint2d) {
+  Mesh2 m = test::square_mesh(8);
+  test::jiggle(m, 0.02, 6);
+  rounding_outside_takes_the_nearest_facet_point(m);
+}
+TEST(BackgroundMesh, RoundingOutsideTakesTheNearestFacetPoint3d) {
+  Mesh3 m = test::cube_mesh(3);
+  test::jiggle(m, 0.03, 7);
+  rounding_outside_takes_the_nearest_facet_point(m);
 }
 
 // A concave mesh (an L shape): the walk leaves the mesh through the notch and must fall back

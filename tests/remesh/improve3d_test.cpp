@@ -16,6 +16,8 @@
 
 #include "random_surfaces.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -501,6 +503,98 @@ TEST(Improve3d, LongEdgesThatCannotBeSplitAreRemoved) {
   const InteriorEdges e1 = interior_edges(mesh, stretched, 1.45, 0.7);
   EXPECT_LT(e1.longer, e0.longer / 4) << e0.longer << " -> " << e1.longer;
   EXPECT_LT(e1.longest, e0.longest);
+}
+
+// The boundary points that are not inside one flat face (corners, the box's edges, the ball
+// cavities): those whose facets do not all lie in one plane with one marker, by position.
+std::set<std::array<double, 3>> feature_points(const Mesh3& m) {
+  std::map<Id, std::vector<Id>> facets_at;
+  for (Id f = 0; f < m.num_facets(); ++f)
+    for (Id v : m.facet(f)) facets_at[v].push_back(f);
+  std::set<std::array<double, 3>> out;
+  for (const auto& [v, fs] : facets_at) {
+    const auto f0 = m.facet(fs[0]);
+    const Vec o = m.point(f0[0]), e1 = m.point(f0[1]) - o, e2 = m.point(f0[2]) - o;
+    const Vec n = e1.cross(e2);
+    bool flat = true;
+    for (Id f : fs) {
+      flat = flat && m.facet_marker[f] == m.facet_marker[fs[0]];
+      for (Id w : m.facet(f)) {
+        const Vec d = m.point(w) - o;
+        flat = flat && std::abs(n.dot(d)) <= 1e-12 * n.norm() * d.norm();
+      }
+    }
+    if (!flat) out.insert({m.point(v)[0], m.point(v)[1], m.point(v)[2]});
+  }
+  return out;
+}
+
+// A field asking for twice the spacing, with split_boundary: short edges on the box's flat
+// sides are collapsed too, a vertex inside a side onto its neighbour on it. The mesh stays
+// valid, of the same volume and area per marker; the corners, the box's edges and the
+// cavities keep every point; fewer facets and fewer short boundary edges are left than where
+// only interior vertices could go.
+TEST(Improve3d, ShortEdgesOnFlatBoundariesAreCollapsed) {
+  const RandomSurface r = test::random_closed_surface(1);
+  SCOPED_TRACE(r.description);
+  const ConstantSizeField<3> coarse(MeshParameters<3>::isotropic(2 * r.spacing));
+  Improve3Options options;
+  options.split_above = 1.45;
+  options.collapse_below = 0.7;
+  auto short_boundary_edges = [&](const Mesh3& m) {
+    std::set<std::pair<Id, Id>> sides;
+    for (Id f = 0; f < m.num_facets(); ++f)
+      for (int k = 0; k < 3; ++k) sides.insert(std::minmax(m.facet(f)[k], m.facet(f)[(k + 1) % 3]));
+    std::size_t n = 0;
+    for (const auto& [a, b] : sides)
+      n += edge_metric_length<3>(m.point(a), m.point(b), coarse) < 0.7;
+    return n;
+  };
+  Mesh3 inside = generated(1);
+  improve_mesh_3d(inside, coarse, options);
+  options.split_boundary = true;
+  Mesh3 mesh = generated(1);
+  const Mesh3 before = mesh;
+  const Improve3Stats stats = improve_mesh_3d(mesh, coarse, options);
+  check_boundary_operations(before, mesh);
+  const auto features = feature_points(before);
+  EXPECT_GT(features.size(), 20u);
+  EXPECT_EQ(feature_points(mesh), features);
+  EXPECT_LT(mesh.num_facets(), inside.num_facets() * 6 / 10);
+  EXPECT_LT(short_boundary_edges(mesh), short_boundary_edges(inside) / 3)
+      << short_boundary_edges(before) << " before";
+  EXPECT_EQ(mesh.num_verts() + Id(stats.collapses), before.num_verts() + Id(stats.splits));
+  // The box's sides stay exact planes (the vertices inside them move in them): each facet
+  // normal to an axis has its three vertices at one coordinate, one of a side's before.
+  std::array<std::set<double>, 3> sides;
+  auto axis_of = [](const Mesh3& m, Id f) {
+    const auto v = m.facet(f);
+    const Vec o = m.point(v[0]), e1 = m.point(v[1]) - o, e2 = m.point(v[2]) - o;
+    const Vec n = e1.cross(e2);
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(n[k]) > (1 - 1e-9) * n.norm()) return k;
+    return -1;
+  };
+  for (Id f = 0; f < before.num_facets(); ++f)
+    if (const int k = axis_of(before, f); k >= 0)
+      sides[k].insert(before.point(before.facet(f)[0])[k]);
+  std::size_t axis_facets = 0;
+  for (Id f = 0; f < mesh.num_facets(); ++f) {
+    const int k = axis_of(mesh, f);
+    if (k < 0) continue;
+    ++axis_facets;
+    const auto v = mesh.facet(f);
+    const double x = mesh.point(v[0])[k];
+    ASSERT_EQ(mesh.point(v[1])[k], x) << "facet " << f;
+    ASSERT_EQ(mesh.point(v[2])[k], x) << "facet " << f;
+    ASSERT_TRUE(sides[k].count(x)) << "facet " << f << " off the sides at " << x;
+  }
+  EXPECT_GT(axis_facets, mesh.num_facets() / 2);
+  // Every facet is a face of a cell, on the domain's side (check_mesh), and no vertex is left
+  // in no facet and no cell.
+  std::vector<char> used(mesh.num_verts(), 0);
+  for (Id v : mesh.cell2vert) used[v] = 1;
+  EXPECT_EQ(std::count(used.begin(), used.end(), 0), 0);
 }
 
 TEST(Improve3d, EdgeOperationsSameInputSameResult) {

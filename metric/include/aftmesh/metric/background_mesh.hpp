@@ -17,6 +17,7 @@
 
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace aftmesh {
@@ -58,8 +59,15 @@ class BackgroundMesh {
  private:
   void sort_cells_for_locality();
   Location finish(const Vector<Dim>& x, Id cell, int steps) const;
-  // Walks from `start` towards x; the cell that holds x, or no_id if the walk leaves the mesh.
-  Id walk(const Vector<Dim>& x, Id start, int& steps) const;
+  // locate(); with `snap`, a point within snap_distance2_ of the boundary facet the walk from
+  // the hint leaves by takes that facet's nearest point (transformation()).
+  Location locate(const Vector<Dim>& x, Id* hint, bool snap) const;
+  // Walks from `start` towards x; the cell that holds x, or no_id if the walk leaves the mesh
+  // (by facet `left->second` of cell `left->first`, if `left` is not null).
+  Id walk(const Vector<Dim>& x, Id start, int& steps, std::pair<Id, int>* left = nullptr) const;
+  // The squared distance from x to facet i of cell c, and the barycentric weights (in the
+  // cell) of the facet's nearest point into w.
+  double closest_on_facet(const Vector<Dim>& x, Id c, int i, std::array<double, Dim + 1>& w) const;
   Id nearby_cell(const Vector<Dim>& x) const;
   Location nearest_on_boundary(const Vector<Dim>& x) const;
 
@@ -74,6 +82,7 @@ class BackgroundMesh {
   double typical_cell_size_ = 1.0;
   BoxTree<Dim> boundary_tree_;
   double typical_facet_size_ = 1.0;
+  double snap_distance2_ = 0;  // (1e-9 typical facet sizes)^2
 };
 
 }  // namespace aftmesh

@@ -24,15 +24,17 @@
 //   Smoothing: each interior vertex, the one with the worst star first, goes to the centroid
 //   of its neighbours (the spring smoothing of 17.3.12) and then along the steepest descent,
 //   in the metric, of the sum of 1/quality over its star (a line search: a step of a tenth
-//   of its sides' metric length, then the minimum of the parabola through it).
+//   of its sides' metric length, then the minimum of the parabola through it). With
+//   split_boundary, a boundary vertex inside one flat face does the same in its plane.
 //
 // Quality: the mean ratio 12 (3V)^(2/3) / sum l^2 (1 for the regular tetrahedron, 0 when
-// flat) of the tetrahedron mapped by T = field.transformation(centroid), as quality_report
-// measures it (quality.hpp). An operation is made only when the smallest quality of the cells
-// it makes exceeds the smallest of the cells it removes by `min_gain`, a vertex move only
-// when the smallest quality of its star rises by `min_gain` (and the sum of 1/quality falls),
-// and every cell made or moved is positively oriented by the exact predicate
-// (predicates::orient3d > 0).
+// flat) of the tetrahedron mapped by T, the mean of field.transformation at its four vertices
+// (T's components interpolated linearly to the centroid, 17.3.9; quality_report, quality.hpp,
+// queries the field at the centroid instead, which costs a query per cell looked at). An operation
+// is made only when the smallest quality of the cells it makes exceeds the smallest of the cells it
+// removes by `min_gain`, a vertex move only when the smallest quality of its star rises by
+// `min_gain` (and the sum of 1/quality falls), and every cell made or moved is positively oriented
+// by the exact predicate (predicates::orient3d > 0).
 //
 // Edge operations (split_above, collapse_below; a departure from the chapter, whose front
 // places the points itself): the local operators of cavity-based adaptation (as in Mmg and
@@ -48,9 +50,10 @@
 // that makes is shorter than it.
 //
 // What never changes: the boundary facets (facet2vert, facet_marker: same vertices, same
-// order; renumbered only when a collapse removed a vertex before them; split and flipped
-// in their planes with split_boundary), the vertices of
-// boundary facets and of faces between cells of different markers (they never move), the
+// order; renumbered only when a collapse removed a vertex before them; with split_boundary
+// split, flipped and collapsed in their planes, their vertices inside flat faces moved in
+// them), the vertices of the other boundary facets and of faces between cells of different
+// markers (they never move), the
 // vertex numbering (without edge operations), and each region: operations only replace cells of
 // one cell_marker by cells of the same marker. Cells are renumbered (the order of the cells
 // kept stays, new ones take the places of removed ones, the rest is compacted). Vertex and
@@ -98,8 +101,10 @@ struct Improve3Options {
   // box); each such facet is then split in two, the new vertex fixed. A long boundary edge
   // that is not split, between two facets of one marker in one plane to rounding, is flipped
   // in that plane (the two facets on it become the two on the other diagonal of their
-  // quadrilateral) when its ring allows. Curved boundaries, whose
-  // facets are not coplanar, are left as they are.
+  // quadrilateral) when its ring allows. A short boundary edge on such a face is collapsed:
+  // an end inside the face (its facets all of one marker in one plane, to rounding) goes onto
+  // the other. Those vertices are smoothed in their plane. Curved boundaries, whose facets
+  // are not coplanar, the lines between faces and the corners are left as they are.
   bool split_boundary = false;
 };
 
