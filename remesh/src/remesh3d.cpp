@@ -235,7 +235,12 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
     // where the front could not follow it. remesh3d_bench: polar1 91.95 % in range instead of
     // 90.8 % (12 rounds: 92.3 %), polar2 96.8 % instead of 96.2 %, linear 99.3 % instead of
     // 99.2 %, at about twice the improvement's time (7 s instead of 3.5 s a linear pass).
-    improve.passes = 8;
+    // 20 where the front was made at a limited anisotropy: the edge operations then have the
+    // most to do, and the front's stalled tries dwarf their time. remesh3d_bench, polar1
+    // (3 passes, all limited) with 8, 12 and 20 rounds in every pass: 92.17, 92.82 and 93.07 %
+    // in range (about half a point from run to run), the improvement 5 s of a 330 s pass;
+    // polar2 97.34, 97.45, 96.94 %; linear 99.55, 99.50, 99.54 %.
+    improve.passes = limited ? 20 : 8;
     const Improve3Stats improved = improve_mesh_3d(made.mesh, field, improve);
     report.boundary_sides = made.mesh.num_facets();
     report.swaps =
