@@ -348,6 +348,24 @@ std::vector<std::array<double, 9>> facet_points(const Mesh3& m) {
   return out;
 }
 
+// The vertices that are in no cell.
+std::size_t vertices_in_no_cell(const Mesh3& mesh) {
+  std::vector<char> used(mesh.num_verts(), 0);
+  for (Id v : mesh.cell2vert) used[v] = 1;
+  return std::size_t(std::count(used.begin(), used.end(), 0));
+}
+
+// The metric length (integrated) of each side of a boundary facet, once per side.
+std::vector<double> boundary_edge_lengths(const Mesh3& m, const SizeField<3>& field) {
+  std::set<std::pair<Id, Id>> sides;
+  for (Id f = 0; f < m.num_facets(); ++f)
+    for (int k = 0; k < 3; ++k) sides.insert(std::minmax(m.facet(f)[k], m.facet(f)[(k + 1) % 3]));
+  std::vector<double> out;
+  for (const auto& [a, b] : sides)
+    out.push_back(edge_metric_length<3>(m.point(a), m.point(b), field));
+  return out;
+}
+
 // What the edge operations keep: a valid mesh of the same volume, the boundary facets (same
 // points, same order, same markers), every vertex in a cell.
 void check_after_edge_operations(const Mesh3& before, const Mesh3& mesh) {
@@ -358,9 +376,7 @@ void check_after_edge_operations(const Mesh3& before, const Mesh3& mesh) {
   EXPECT_TRUE(result.ok()) << result.summary();
   EXPECT_EQ(facet_points(mesh), facet_points(before));
   EXPECT_EQ(mesh.facet_marker, before.facet_marker);
-  std::vector<char> used(mesh.num_verts(), 0);
-  for (Id v : mesh.cell2vert) used[v] = 1;
-  EXPECT_EQ(std::count(used.begin(), used.end(), 0), 0) << "vertices in no cell";
+  EXPECT_EQ(vertices_in_no_cell(mesh), 0u) << "vertices in no cell";
 }
 
 // A field asking for half the spacing the mesh was made at: the long interior edges are split
@@ -468,13 +484,8 @@ TEST(Improve3d, FlatBoundaryEdgesAreSplit) {
   EXPECT_GT(stats.splits, interior.splits);
   // Fewer long boundary edges than without.
   auto long_boundary_edges = [&](const Mesh3& m) {
-    std::set<std::pair<Id, Id>> sides;
-    for (Id f = 0; f < m.num_facets(); ++f)
-      for (int k = 0; k < 3; ++k) sides.insert(std::minmax(m.facet(f)[k], m.facet(f)[(k + 1) % 3]));
-    std::size_t n = 0;
-    for (const auto& [a, b] : sides)
-      n += edge_metric_length<3>(m.point(a), m.point(b), fine) > 1.45;
-    return n;
+    const std::vector<double> l = boundary_edge_lengths(m, fine);
+    return std::count_if(l.begin(), l.end(), [](double x) { return x > 1.45; });
   };
   EXPECT_LT(long_boundary_edges(mesh), long_boundary_edges(inside) / 2);
 }
@@ -542,13 +553,8 @@ TEST(Improve3d, ShortEdgesOnFlatBoundariesAreCollapsed) {
   options.split_above = 1.45;
   options.collapse_below = 0.7;
   auto short_boundary_edges = [&](const Mesh3& m) {
-    std::set<std::pair<Id, Id>> sides;
-    for (Id f = 0; f < m.num_facets(); ++f)
-      for (int k = 0; k < 3; ++k) sides.insert(std::minmax(m.facet(f)[k], m.facet(f)[(k + 1) % 3]));
-    std::size_t n = 0;
-    for (const auto& [a, b] : sides)
-      n += edge_metric_length<3>(m.point(a), m.point(b), coarse) < 0.7;
-    return n;
+    const std::vector<double> l = boundary_edge_lengths(m, coarse);
+    return std::count_if(l.begin(), l.end(), [](double x) { return x < 0.7; });
   };
   Mesh3 inside = generated(1);
   improve_mesh_3d(inside, coarse, options);
@@ -592,9 +598,7 @@ TEST(Improve3d, ShortEdgesOnFlatBoundariesAreCollapsed) {
   EXPECT_GT(axis_facets, mesh.num_facets() / 2);
   // Every facet is a face of a cell, on the domain's side (check_mesh), and no vertex is left
   // in no facet and no cell.
-  std::vector<char> used(mesh.num_verts(), 0);
-  for (Id v : mesh.cell2vert) used[v] = 1;
-  EXPECT_EQ(std::count(used.begin(), used.end(), 0), 0);
+  EXPECT_EQ(vertices_in_no_cell(mesh), 0u);
 }
 
 TEST(Improve3d, EdgeOperationsSameInputSameResult) {
