@@ -82,6 +82,12 @@ struct VertexTransforms {
   }
 };
 
+// Has cell c a vertex flagged in `flags`?
+bool touches(const Mesh2& m, const std::vector<bool>& flags, Id c) {
+  const Id* v = &m.cell2vert[3 * std::size_t(c)];
+  return flags[v[0]] || flags[v[1]] || flags[v[2]];
+}
+
 // Is d strictly inside the circle through a, b, c (counter-clockwise)? Scaled so that the
 // threshold is relative: cocircular points (a square's diagonals) never swap back and forth.
 bool in_circle(const Vec& a, const Vec& b, const Vec& c, const Vec& d) {
@@ -140,14 +146,18 @@ void flip(Mesh2& m, std::vector<Id>& n, Id c, Id d, Id vc, Id va, Id vb, Id vd) 
 
 // Swapping with the neighbours kept up to date. Each interior side is looked at, and the
 // sides around a swap are looked at again (a stack instead of passes over all sides).
+// With `active`, only the sides of cells with an active vertex are looked at first (the swaps
+// they make still spread to the sides around).
 std::size_t swap_with(Mesh2& m, const VertexTransforms& tv, std::vector<Id>& n,
-                      std::size_t max_swaps) {
+                      std::size_t max_swaps, const std::vector<bool>* active = nullptr) {
   // Sides as (cell, local side) with cell < neighbour, so each is on the stack once at first.
   std::vector<std::pair<Id, int>> stack;
-  stack.reserve(std::size_t(m.num_cells()) * 3 / 2);
-  for (Id c = m.num_cells(); c-- > 0;)
+  stack.reserve(active ? 0 : std::size_t(m.num_cells()) * 3 / 2);
+  for (Id c = m.num_cells(); c-- > 0;) {
+    if (active && !touches(m, *active, c)) continue;
     for (int i = 3; i-- > 0;)
       if (n[3 * c + i] != no_id && c < n[3 * c + i]) stack.push_back({c, i});
+  }
   std::size_t swaps = 0;
   while (!stack.empty() && swaps < max_swaps) {
     const auto [c, i] = stack.back();
@@ -216,13 +226,15 @@ const std::array<Vec, 8> compass = [] {
   return d;
 }();
 
-std::size_t smooth_with(Mesh2& m, const std::vector<bool>& fixed, int iterations) {
+// With `active`, only the active vertices move.
+std::size_t smooth_with(Mesh2& m, const std::vector<bool>& fixed, int iterations,
+                        const std::vector<bool>* active = nullptr) {
   const VertexCells vc(m);
   const Id nv = m.num_verts();
   std::size_t moves = 0;
   for (int it = 0; it < iterations; ++it) {
     for (Id v = 0; v < nv; ++v) {
-      if (fixed[v] || vc.offsets[v] == vc.offsets[v + 1]) continue;
+      if (fixed[v] || vc.offsets[v] == vc.offsets[v + 1] || (active && !(*active)[v])) continue;
       // The centroid of the neighbours (each neighbour counted once per incident cell side:
       // for a triangle fan every neighbour appears twice, so the weights are equal).
       Vec sum = Vec::Zero();
@@ -259,7 +271,8 @@ double mean_ratio(const Vec& a, const Vec& b, const Vec& c) {
 // is convex and neither new triangle has a mean ratio in the metric below 0.5. Ideal: 6 at an
 // interior vertex, the boundary angle over 60 degrees at a boundary one. Returns the swaps.
 std::size_t valence_swaps(Mesh2& m, const VertexTransforms& tv, std::vector<Id>& n,
-                          const std::vector<bool>& fixed) {
+                          const std::vector<bool>& fixed,
+                          const std::vector<bool>* active = nullptr) {
   const Id nv = m.num_verts();
   std::vector<int> count(nv, 0);
   std::vector<double> angle(nv, 0);
@@ -283,6 +296,7 @@ std::size_t valence_swaps(Mesh2& m, const VertexTransforms& tv, std::vector<Id>&
   std::size_t swaps = 0;
   for (Id c = 0; c < m.num_cells(); ++c)
     for (int i = 0; i < 3; ++i) {
+      if (active && !touches(m, *active, c)) break;
       const Id d = n[3 * c + i];
       if (d == no_id || m.marker_of_cell(c) != m.marker_of_cell(d)) continue;
       const Id vc = m.cell2vert[3 * c + i];
@@ -304,15 +318,34 @@ std::size_t valence_swaps(Mesh2& m, const VertexTransforms& tv, std::vector<Id>&
   return swaps;
 }
 
+// The vertices whose stars the split and collapse passes changed, by pass, so that a pass
+// after the first looks only where the one before changed the mesh (or was refused for a
+// neighbour's change), and a last round of swaps and smoothing only there.
+struct Touched {
+  std::vector<int> stamp;  // per vertex: the last pass that changed its star (0: none)
+  int pass = 1;            // the pass running
+  bool all = true;         // this pass looks at every side (the first of its kind)
+  void mark(Id v) {
+    if (v >= stamp.size()) stamp.resize(std::size_t(v) + 1, 0);
+    stamp[v] = pass;
+  }
+  // Does this pass look at the side a-b?
+  bool looks(Id a, Id b) const { return all || stamp[a] == pass - 1 || stamp[b] == pass - 1; }
+};
+
 // One pass of splitting: interior sides longer than `limit` in the metric, longest first, at
 // their midpoints; a cell takes part in one split per pass. Returns the splits.
+// `touched`, when given, marks the vertices of the cells changed (and grows with the mesh).
 std::size_t split_pass(Mesh2& m, const SizeField<2>& field, VertexTransforms& tv, double limit,
-                       std::vector<Id>& n, std::vector<bool>& fixed) {
+                       std::vector<Id>& n, std::vector<bool>& fixed, Touched* touched = nullptr) {
   std::vector<std::tuple<double, Id, int>> longest;
   for (Id c = 0; c < m.num_cells(); ++c)
     for (int i = 0; i < 3; ++i) {
       const Id d = n[3 * c + i];
       if (d == no_id || d < c || m.marker_of_cell(c) != m.marker_of_cell(d)) continue;
+      if (touched &&
+          !touched->looks(m.cell2vert[3 * c + (i + 1) % 3], m.cell2vert[3 * c + (i + 2) % 3]))
+        continue;
       const double l =
           tv.length(m, m.cell2vert[3 * c + (i + 1) % 3], m.cell2vert[3 * c + (i + 2) % 3]);
       if (!(l > limit)) continue;
@@ -338,7 +371,11 @@ std::size_t split_pass(Mesh2& m, const SizeField<2>& field, VertexTransforms& tv
   std::size_t splits = 0;
   for (const auto& [minus_length, c, i] : longest) {
     const Id d = n[3 * c + i];
-    if (locked[c] || locked[d]) continue;
+    if (locked[c] || locked[d]) {
+      if (touched)  // to be looked at again next pass
+        for (int k = 1; k < 3; ++k) touched->mark(m.cell2vert[3 * c + (i + k) % 3]);
+      continue;
+    }
     locked[c] = locked[d] = true;
     // c = (C, A, B), d holds B, A and D. New point P on AB: c -> (C, A, P) + (C, P, B),
     // d -> (D, B, P) + (D, P, A). Halves of positive triangles: positive.
@@ -347,6 +384,8 @@ std::size_t split_pass(Mesh2& m, const SizeField<2>& field, VertexTransforms& tv
     const Id vd = apex(m, d, va, vb);
     const Id p = m.add_vertex(0.5 * (m.point(va) + m.point(vb)));
     fixed.push_back(false);
+    if (touched)
+      for (Id v : {va, vb, vc, vd, p}) touched->mark(v);
     tv.update(m, field, p);
     const int marker = m.marker_of_cell(c);
     const Id n_bc = across(m, n, c, va), n_ca = across(m, n, c, vb);  // d = (D, B, A)
@@ -383,12 +422,13 @@ std::size_t split_pass(Mesh2& m, const SizeField<2>& field, VertexTransforms& tv
 // the sides left in the band. A vertex takes part in one collapse per pass. Returns the
 // collapses.
 std::size_t collapse_pass(Mesh2& m, const SizeField<2>& field, VertexTransforms& tv, double limit,
-                          double longest, std::vector<bool>& fixed) {
+                          double longest, std::vector<bool>& fixed, Touched* touched = nullptr) {
   std::vector<std::tuple<double, Id, Id>> shortest;
   for (Id c = 0; c < m.num_cells(); ++c)
     for (int i = 0; i < 3; ++i) {
       const Id a = m.cell2vert[3 * c + i], b = m.cell2vert[3 * c + (i + 1) % 3];
       if (a > b || (fixed[a] && fixed[b])) continue;  // each interior side once
+      if (touched && !touched->looks(a, b)) continue;
       const double l = tv.length(m, a, b);
       if (l < limit) shortest.emplace_back(l, a, b);
     }
@@ -437,7 +477,10 @@ std::size_t collapse_pass(Mesh2& m, const SizeField<2>& field, VertexTransforms&
     bool free = true;
     for (Id w : ring_r) free = free && !locked[w];
     for (Id w : ring_k) free = free && !locked[w];
-    if (!free) continue;
+    if (!free) {
+      if (touched) touched->mark(a), touched->mark(b);  // to be looked at again next pass
+      continue;
+    }
     // Link condition: r and k share exactly the two vertices opposite their side.
     std::size_t common = 0;
     for (Id w : ring_r)
@@ -476,6 +519,9 @@ std::size_t collapse_pass(Mesh2& m, const SizeField<2>& field, VertexTransforms&
     }
     for (Id w : ring_r) locked[w] = true;
     for (Id w : ring_k) locked[w] = true;
+    if (touched)  // k's star once r is gone
+      for (const std::vector<Id>* star : {&ring_r, &ring_k})
+        for (Id w : *star) touched->mark(w);
     ++collapses;
   }
   if (collapses == 0) return 0;
@@ -487,18 +533,21 @@ std::size_t collapse_pass(Mesh2& m, const SizeField<2>& field, VertexTransforms&
     if (!dead[c])
       for (int q = 0; q < 3; ++q) used[m.cell2vert[3 * c + q]] = true;
   for (Id v : m.facet2vert) used[v] = true;
+  if (touched) touched->stamp.resize(m.num_verts(), 0);
   Id kept = 0;
   for (Id v = 0; v < m.num_verts(); ++v)
     if (used[v]) {
       renumber[v] = kept;
       for (int k = 0; k < 2; ++k) m.coords[2 * kept + k] = m.coords[2 * v + k];
       fixed[kept] = fixed[v];
+      if (touched) touched->stamp[kept] = touched->stamp[v];
       tv.t[kept] = tv.t[v];
       tv.where[kept] = tv.where[v];
       ++kept;
     }
   m.coords.resize(2 * std::size_t(kept));
   fixed.resize(kept);
+  if (touched) touched->stamp.resize(kept);
   tv.t.resize(kept);
   tv.where.resize(kept);
   Id cells = 0;
@@ -820,20 +869,24 @@ ImproveStats improve_mesh_2d(Mesh2& m, const SizeField<2>& field, std::vector<Id
   // The vertices that never move: the boundary, which no operation below changes.
   std::vector<bool> fixed = fixed_vertices(m, n);
   VertexTransforms tv(m, field);
-  // 17.3.12: diagonal swapping, then spring smoothing, in rounds, then swapping once more.
-  auto improve = [&](int rounds) {
+  // 17.3.12: diagonal swapping, then spring smoothing, then swapping once more; with
+  // `active`, only around the active vertices.
+  auto improve = [&](const std::vector<bool>* active) {
     const std::size_t max_swaps = 8 * std::size_t(m.num_cells());
-    for (int round = 0; round < rounds; ++round) {
-      // Departure: swaps towards regular valences first (the max-min angle rule alone leaves
-      // the vertices of 4 and 8 triangles that the fronts make where they meet).
-      stats.swaps += valence_swaps(m, tv, n, fixed);
-      stats.swaps += swap_with(m, tv, n, max_swaps);
-      stats.moves += smooth_with(m, fixed, 3);
+    // Departure: swaps towards regular valences first (the max-min angle rule alone leaves
+    // the vertices of 4 and 8 triangles that the fronts make where they meet).
+    stats.swaps += valence_swaps(m, tv, n, fixed, active);
+    stats.swaps += swap_with(m, tv, n, max_swaps, active);
+    stats.moves += smooth_with(m, fixed, 3, active);
+    if (active) {
+      for (Id v = 0; v < m.num_verts(); ++v)
+        if ((*active)[v] && !fixed[v]) tv.set(m, field, v);
+    } else {
       tv.update(m, field, 0);
     }
-    stats.swaps += swap_with(m, tv, n, max_swaps);
+    stats.swaps += swap_with(m, tv, n, max_swaps, active);
   };
-  improve(1);
+  improve(nullptr);
   // Departure from 17.3.12: sides still far outside [1/sqrt2, sqrt2] in the metric after
   // that are split or collapsed, and one round runs again. Where fronts meet, the generator
   // may join nodes up to twice the spacing apart, and no swapping or smoothing brings such a
@@ -843,24 +896,39 @@ ImproveStats improve_mesh_2d(Mesh2& m, const SizeField<2>& field, std::vector<Id
   // 99.2% at 1.5).
   // Splits first: they keep the neighbours up to date, collapses compact the mesh (and the
   // neighbours are rebuilt only if another round needs them).
+  // Each pass after the first of its kind looks only where the one before changed the mesh.
+  Touched touched;
+  touched.stamp.assign(m.num_verts(), 0);
   std::size_t changes = 0;
-  for (int pass = 0; pass < 4; ++pass) {
-    const std::size_t c = split_pass(m, field, tv, 1.5, n, fixed);
+  for (int pass = 0; pass < 4; ++pass, ++touched.pass) {
+    touched.all = pass == 0;
+    const std::size_t c = split_pass(m, field, tv, 1.5, n, fixed, &touched);
     changes += c;
     stats.splits += c;
     if (c == 0) break;
   }
   std::size_t collapses = 0;
-  for (int pass = 0; pass < 4; ++pass) {
-    const std::size_t c = collapse_pass(m, field, tv, std::sqrt(0.5), std::sqrt(2.0), fixed);
+  ++touched.pass;
+  for (int pass = 0; pass < 4; ++pass, ++touched.pass) {
+    touched.all = pass == 0;
+    const std::size_t c =
+        collapse_pass(m, field, tv, std::sqrt(0.5), std::sqrt(2.0), fixed, &touched);
     collapses += c;
     if (c == 0) break;
   }
   stats.collapses += collapses;
   changes += collapses;
-  if (changes > m.num_cells() / 1000) {
+  if (changes > 0) {
+    // The round again where they changed the mesh: their vertices and the ring around them.
+    // (It used to run over the whole mesh when more than 0.1% of the cells changed: on
+    // square-hole at 1.28e6 triangles 1291 changes made it cost a third of the improvement.)
     if (collapses > 0) n = cell_neighbours(m);
-    improve(1);
+    std::vector<bool> changed(m.num_verts()), region(m.num_verts());
+    for (Id v = 0; v < m.num_verts(); ++v) changed[v] = region[v] = touched.stamp[v] > 0;
+    for (Id c = 0; c < m.num_cells(); ++c)
+      if (touches(m, changed, c))
+        for (int k = 0; k < 3; ++k) region[m.cell2vert[3 * c + k]] = true;
+    improve(&region);
   }
   // Before node_radius (aft2d.cpp), this raised the smallest angle on the square at H = 0.01
   // from 27.2 to 37.6 degrees, at a cost of 0.0007 in the mean radius ratio (maximizing the
