@@ -47,8 +47,9 @@ double ideal_distance(double length) {
   return 1.0;
 }
 
-// Index: the search structure for front nodes and sides, BucketGrid<2> or BoxTree<2> (the ADT);
-// see the note on the search structures below.
+// Index: the search structure for the front sides, BucketGrid<2, false, float> or BoxTree<2>
+// (the ADT); see the note on the search structures below.
+
 // A 4-ary min-heap: half the depth of std::priority_queue's binary heap, and a node's children
 // share a cache line, so a pop reads about half as many lines. The order is the same (the
 // entries' order is total), so the meshes are too.
@@ -98,20 +99,13 @@ class Generator {
   // copies and page faults, 15-20% of a 10^6-triangle run).
   Generator(const Front2& front, const SizeField<2>& field, const Aft2Options& options,
             std::size_t expected_triangles)
-      : field_(field),
-        options_(options),
-        nodes_(make_index<NodeIndex>(front)),
-        side_index_(make_index<Index>(front)) {
+      : field_(field), options_(options), side_index_(make_index<Index>(front)) {
     const std::size_t vertices = expected_triangles / 2 + front.points.size();
     mesh_.coords.reserve(2 * vertices);
     mesh_.cell2vert.reserve(3 * expected_triangles);
     neighbours_.reserve(3 * expected_triangles);
-    degree_.reserve(vertices);
     first_out_.reserve(vertices);
-    slot_of_node_.reserve(vertices);
     for (const Vec& p : front.points) mesh_.add_vertex(p);
-    degree_.assign(front.points.size(), 0);
-    slot_of_node_.assign(front.points.size(), no_id);
     first_out_.assign(front.points.size(), no_id);
     for (std::size_t i = 0; i < front.sides.size(); ++i) {
       mesh_.add_facet(front.sides[i], front.markers.empty() ? 0 : front.markers[i]);
@@ -232,20 +226,6 @@ class Generator {
     first_out_[a] = s;
     side_index_.insert(s, {std::min(pa.x(), pb.x()), std::min(pa.y(), pb.y())},
                        {std::max(pa.x(), pb.x()), std::max(pa.y(), pb.y())});
-    for (Id v : {a, b})
-      if (degree_[v]++ == 0) {
-        Id slot;  // node slots are reused too
-        if (free_slots_.empty()) {
-          slot = static_cast<Id>(node_of_slot_.size());
-          node_of_slot_.push_back(v);
-        } else {
-          slot = free_slots_.back();
-          free_slots_.pop_back();
-          node_of_slot_[slot] = v;
-        }
-        slot_of_node_[v] = slot;
-        nodes_.insert(slot, {point(v).x(), point(v).y()}, {point(v).x(), point(v).y()});
-      }
     heap_.push({sides_[s].key, s, sides_[s].stamp});
   }
 
@@ -259,11 +239,6 @@ class Generator {
       }
     side_index_.erase(s);
     free_sides_.push_back(s);
-    for (Id v : {side.a, side.b})
-      if (--degree_[v] == 0) {
-        nodes_.erase(slot_of_node_[v]);
-        free_slots_.push_back(slot_of_node_[v]);
-      }
   }
 
   // Step 7: store the triangle and update the front (17.3.4, Figure 17.4): a side used twice
@@ -293,11 +268,19 @@ class Generator {
     }
   }
 
+  // A front side near the side being advanced, with its end points (step's gather).
+  struct Near {
+    Id a, b;
+    Vec pa, pb;
+    bool first_out;  // the side is the first leaving a: a is listed once through it
+  };
+
   // Does the new segment u-v conflict with the front side t, apart from shared end points?
-  bool conflicts(Id u, const Vec& pu, Id v, const Vec& pv, const Side& side) const {
+  static bool conflicts(Id u, const Vec& pu, Id v, const Vec& pv, const Near& side) {
     // The new segment closing a front side (its twin) is no conflict.
     if ((side.a == u && side.b == v) || (side.a == v && side.b == u)) return false;
-    const Vec pa = point(side.a), pb = point(side.b);
+    const Vec& pa = side.pa;
+    const Vec& pb = side.pb;
     // Disjoint boxes: no contact, without the four orientation tests (the side came from a
     // search over the whole triangle's box, and most sides miss each of its two new sides).
     for (int k = 0; k < 2; ++k)
@@ -312,33 +295,35 @@ class Generator {
     return !shares || contact == predicates::Contact::crossing;
   }
 
-  // Step 5: the triangle (a, b, c) is consistent with the front.
+  // Does the box [lo, hi] meet the box of the side (closed boxes, as the index's queries)?
+  static bool meets(const Near& side, const Vec& lo, const Vec& hi) {
+    for (int k = 0; k < 2; ++k)
+      if (std::min(side.pa[k], side.pb[k]) > hi[k] || std::max(side.pa[k], side.pb[k]) < lo[k])
+        return false;
+    return true;
+  }
+
+  // Step 5: the triangle (a, b, c) is consistent with the front: tested against the front
+  // sides gathered by step(), which hold every side whose box meets the triangle's.
   bool consistent(Id s, const Vec& pc, Id c) const {
     const Side& side = sides_[s];
     const Vec pa = point(side.a), pb = point(side.b);
     if (predicates::orient2d(pa.data(), pb.data(), pc.data()) <= 0) return false;
-    const std::array<double, 2> lo{std::min({pa.x(), pb.x(), pc.x()}),
-                                   std::min({pa.y(), pb.y(), pc.y()})};
-    const std::array<double, 2> hi{std::max({pa.x(), pb.x(), pc.x()}),
-                                   std::max({pa.y(), pb.y(), pc.y()})};
-    // The new sides A-C and C-B cross no front side: one search over the triangle's box.
-    bool clear = true;
-    side_index_.overlapping(lo, hi, [&](Id t) {
-      if (!clear || t == s) return;
-      clear = !conflicts(side.a, pa, c, pc, sides_[t]) && !conflicts(c, pc, side.b, pb, sides_[t]);
-    });
-    if (!clear) return false;
-    // No front node inside the triangle or on its sides (other than its own vertices).
-    bool empty = true;
-    nodes_.overlapping(lo, hi, [&](Id slot) {
-      const Id v = node_of_slot_[slot];
-      if (!empty || v == side.a || v == side.b || v == c) return;
-      const Vec pv = point(v);
-      if (predicates::point_in_triangle(pv.data(), pa.data(), pb.data(), pc.data()) !=
+    const Vec lo = pa.cwiseMin(pb).cwiseMin(pc), hi = pa.cwiseMax(pb).cwiseMax(pc);
+    for (const Near& other : near_) {
+      if (!meets(other, lo, hi)) continue;
+      // The new sides A-C and C-B cross no front side.
+      if (conflicts(side.a, pa, c, pc, other) || conflicts(c, pc, side.b, pb, other)) return false;
+      // No front node inside the triangle or on its sides (other than its own vertices). Every
+      // front node is the first end of a front side (the front is made of closed loops) whose
+      // box holds it, so testing the first ends of the sides met tests every node in the box.
+      const Id v = other.a;
+      if (v == side.a || v == side.b || v == c) continue;
+      if (predicates::point_in_triangle(other.pa.data(), pa.data(), pb.data(), pc.data()) !=
           predicates::Location::outside)
-        empty = false;
-    });
-    return empty;
+        return false;
+    }
+    return true;
   }
 
   // The half-widths of the physical box that holds the normalized disc of radius r: T^-1 maps
@@ -351,22 +336,20 @@ class Generator {
   }
 
   // Does a front side other than s pass within `spacing` (normalized, around m) of point pc?
-  bool near_front(Id s, const Vec& pc, const Vec& m, const Matrix<2>& t, const Matrix<2>& t_inv,
+  // (Over the gathered sides, which hold every side whose box meets the box searched.)
+  bool near_front(const Vec& pc, const Vec& m, const Matrix<2>& t, const Matrix<2>& t_inv,
                   double spacing) const {
     const Vec c = t * (pc - m);
     const Vec reach = disc_box(t_inv, spacing);
-    bool near = false;
-    side_index_.overlapping({pc.x() - reach.x(), pc.y() - reach.y()},
-                            {pc.x() + reach.x(), pc.y() + reach.y()}, [&](Id other) {
-                              if (near || other == s) return;
-                              const Vec u = t * (point(sides_[other].a) - m);
-                              const Vec v = t * (point(sides_[other].b) - m);
-                              const Vec d = v - u;
-                              const double f =
-                                  std::clamp((c - u).dot(d) / d.squaredNorm(), 0.0, 1.0);
-                              near = (u + f * d - c).norm() < spacing;
-                            });
-    return near;
+    for (const Near& other : near_) {
+      if (!meets(other, pc - reach, pc + reach)) continue;
+      const Vec u = t * (other.pa - m);
+      const Vec v = t * (other.pb - m);
+      const Vec d = v - u;
+      const double f = std::clamp((c - u).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      if ((u + f * d - c).norm() < spacing) return true;
+    }
+    return false;
   }
 
   // Steps 1-6 for side s. widen > 0: the recovery search, over `widen` times the radius.
@@ -391,34 +374,50 @@ class Generator {
     // recovery search (times widen); in the normal one candidate nodes lie within
     // node_radius delta1 of P1 and the crowding test of new points (at most P1 itself) looks
     // 0.5 around them.
-    const Vec radius =
-        disc_box(t_inv, wide ? 1.05 * (height + delta1) * widen
-                             : 1.05 * (height + std::max(node_radius * delta1, 0.5)));
+    const double radius_of_nodes =
+        wide ? (height + delta1) * widen : height + std::max(node_radius * delta1, 0.5);
+    const Vec radius = disc_box(t_inv, 1.05 * radius_of_nodes);
+    // Departure (speed): one search of the front sides per step, over a box that also holds
+    // every triangle and new point tried below (A and B, the candidate nodes, the new points
+    // at up to 1.5 height and their proximity discs of at most 0.5); the relevant nodes are
+    // the sides' first ends in the node box. The nodes had a grid of their own, and each test
+    // of step 5 and each proximity test searched again (about 4 searches a step).
+    const double gather =
+        std::max({radius_of_nodes, (wide ? 1.5 : 1.0) * height + 0.5, 0.5 * length}) * 1.05;
+    const Vec reach = disc_box(t_inv, gather);
+    near_.clear();
+    side_index_.overlapping(
+        {m.x() - reach.x(), m.y() - reach.y()}, {m.x() + reach.x(), m.y() + reach.y()},
+        [&](Id other) {
+          if (other == s) return;
+          const Side& o = sides_[other];
+          near_.push_back({o.a, o.b, point(o.a), point(o.b), first_out_[o.a] == other});
+        });
     std::vector<Candidate>& candidates = candidates_;
     std::vector<Vec>& nearby = nearby_;  // relevant nodes in normalized space (proximity test)
     candidates.clear();
     nearby.clear();
-    nodes_.overlapping({m.x() - radius.x(), m.y() - radius.y()},
-                       {m.x() + radius.x(), m.y() + radius.y()}, [&](Id slot) {
-                         const Id v = node_of_slot_[slot];
-                         if (v == side.a || v == side.b) return;
-                         const Vec q = t * (point(v) - m);
-                         nearby.push_back(q);
-                         const double along = q.dot(n);
-                         if (along <= 0) return;  // not on the domain side
-                         // Step 4(a): front nodes inside the circle (P1, delta1); ordered by the
-                         // centre of the circle through A, B and the node, on the line M-P1.
-                         if (!wide && (q - p1).norm() >= node_radius * delta1) return;
-                         const double centre =
-                             (q.squaredNorm() - 0.25 * length * length) / (2 * along);
-                         double order = centre;
-                         if (wide) {
-                           // Recovery: any node on the left, the best-shaped triangle first.
-                           const double la = (q - a).norm(), lb = (q - b).norm();
-                           order = -std::min({la, lb, length}) / std::max({la, lb, length});
-                         }
-                         candidates.push_back({order, v, q});
-                       });
+    for (const Near& o : near_) {
+      const Id v = o.a;
+      if (!o.first_out || v == side.a || v == side.b) continue;
+      if (std::abs(o.pa.x() - m.x()) > radius.x() || std::abs(o.pa.y() - m.y()) > radius.y())
+        continue;  // outside the node box
+      const Vec q = t * (o.pa - m);
+      nearby.push_back(q);
+      const double along = q.dot(n);
+      if (along <= 0) continue;  // not on the domain side
+      // Step 4(a): front nodes inside the circle (P1, delta1); ordered by the centre of the
+      // circle through A, B and the node, on the line M-P1.
+      if (!wide && (q - p1).norm() >= node_radius * delta1) continue;
+      const double centre = (q.squaredNorm() - 0.25 * length * length) / (2 * along);
+      double order = centre;
+      if (wide) {
+        // Recovery: any node on the left, the best-shaped triangle first.
+        const double la = (q - a).norm(), lb = (q - b).norm();
+        order = -std::min({la, lb, length}) / std::max({la, lb, length});
+      }
+      candidates.push_back({order, v, q});
+    }
     std::stable_sort(candidates.begin(), candidates.end(),
                      [](const Candidate& x, const Candidate& y) { return x.order < y.order; });
     // Step 4(b): new points P1..P5 along the height, after the nodes.
@@ -449,11 +448,9 @@ class Generator {
       if (crowded) continue;
       // Step 6: back to physical space with T^-1.
       const Vec pc = m + t_inv * cand.normalized;
-      if (near_front(s, pc, m, t, t_inv, spacing)) continue;
+      if (near_front(pc, m, t, t_inv, spacing)) continue;
       if (consistent(s, pc, no_id)) {
         const Id c = mesh_.add_vertex(pc);
-        degree_.push_back(0);
-        slot_of_node_.push_back(no_id);
         first_out_.push_back(no_id);
         ++stats_.new_node_chosen;
         accept(s, c);
@@ -484,15 +481,10 @@ class Generator {
   std::vector<Side> sides_;
   std::vector<Id> neighbours_;  // of the triangles made, as Aft2Result::neighbours
   std::vector<Id> first_out_;   // per node: the first front side leaving it
-  std::vector<int> degree_;
-  // Front nodes and front sides, for the searches of steps 2 and 5. Departure: a bucket grid
-  // instead of the chapter's ADT (17.4.4) unless the field is strongly graded (see
-  // advance_front_2d): bench/README.md measures the ADT 5-11x slower on the front's churn in
-  // 2D. Either structure finds every box that meets the query; only the speed differs.
-  // The nodes in a grid of points where the sides have a grid (entries of 24 bytes, not 40).
-  using NodeIndex =
-      std::conditional_t<std::is_same_v<Index, BucketGrid<2>>, BucketGrid<2, true>, Index>;
-  NodeIndex nodes_;  // point boxes
+  // The front sides, for the searches of steps 2 and 5. Departure: a bucket grid instead of
+  // the chapter's ADT (17.4.4) unless the field is strongly graded (see advance_front_2d):
+  // bench/README.md measures the ADT 5-11x slower on the front's churn in 2D. Either
+  // structure finds every box that meets the query; only the speed differs.
   Index side_index_;
   struct Candidate {
     double order;  // circle centre along the height: the smallest first
@@ -501,9 +493,9 @@ class Generator {
   };
   std::vector<Candidate> candidates_;  // step buffers, reused
   std::vector<Vec> nearby_;
+  std::vector<Near> near_;  // the front sides step() gathered
   std::vector<Id> free_sides_;
-  std::uint32_t queued_ = 0;                                  // heap entries made so far
-  std::vector<Id> slot_of_node_, node_of_slot_, free_slots_;  // front nodes in the grid
+  std::uint32_t queued_ = 0;  // heap entries made so far
   QuaternaryHeap<Entry> heap_;
   Aft2Stats stats_;
   Id hint_ = no_id;
@@ -562,7 +554,7 @@ Aft2Result advance_front_2d(const Front2& front, const SizeField<2>& field,
   const auto expected = static_cast<std::size_t>(
       std::min({1.2 * field_survey.triangles, double(options.max_triangles), 5e7}));
   if (field_survey.spacing_ratio <= 32)
-    return Generator<BucketGrid<2>>(front, field, options, expected).run();
+    return Generator<BucketGrid<2, false, float>>(front, field, options, expected).run();
   return Generator<BoxTree<2>>(front, field, options, expected).run();
 }
 

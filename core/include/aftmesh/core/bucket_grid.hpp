@@ -9,9 +9,11 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
 #include <vector>
 
@@ -19,7 +21,10 @@ namespace aftmesh {
 
 // Points = true: every stored box is a point (min == max), and the entries keep one corner
 // (24 bytes instead of 40 in 2D, so scans read less).
-template <int Dim, bool Points = false>
+// Stored = float: the entries keep the boxes rounded outwards to floats (20 bytes instead of 40
+// in 2D, 28 instead of 56 in 3D), so a query may also report boxes that miss it by a rounding
+// error of the float: for callers that test what they are given exactly anyway.
+template <int Dim, bool Points = false, class Stored = double>
 class BucketGrid {
  public:
   using Vec = std::array<double, Dim>;
@@ -52,14 +57,18 @@ class BucketGrid {
     if (object >= objects_.size()) objects_.resize(std::size_t(object) + 1);
     Object& o = objects_[object];
     o.live = true;
-    for (int k = 0; k < Dim; ++k) {
-      o.first[k] = static_cast<std::int32_t>(index(min[k], k));
-      o.last[k] = static_cast<std::int32_t>(index(max[k], k));
-    }
     Entry entry;
     entry.object = object;
-    entry.min = min;
-    if constexpr (!Points) entry.max = max;
+    for (int k = 0; k < Dim; ++k) {
+      entry.min[k] = down(min[k]);
+      if constexpr (!Points) entry.max[k] = up(max[k]);
+    }
+    // The cells from the box as stored: a query finds the box from the cell of the lower
+    // corner of what it overlaps, computed from the stored corner.
+    for (int k = 0; k < Dim; ++k) {
+      o.first[k] = static_cast<std::int32_t>(index(entry.min[k], k));
+      o.last[k] = static_cast<std::int32_t>(index(entry.upper()[k], k));
+    }
     for_cells(o.first, o.last, [&](std::size_t c) {
       Id h = head_[c];
       if (h == no_id || chunks_[h].count == chunk_size) {  // a chunk from the pool
@@ -117,6 +126,8 @@ class BucketGrid {
       last[k] = static_cast<std::int32_t>(index(tmax[k], k));
       if (first[k] > last[k]) return;  // an empty (or NaN) target
     }
+    StoredBox lo, hi;  // the target rounded outwards, compared with the stored boxes
+    for (int k = 0; k < Dim; ++k) lo[k] = down(tmin[k]), hi[k] = up(tmax[k]);
     for_each_index(first, last, [&](const std::array<std::int32_t, Dim>& at) {
       for (Id k = head_[flat(at)]; k != no_id; k = chunks_[k].next) {
         const Chunk& chunk = chunks_[k];
@@ -125,7 +136,7 @@ class BucketGrid {
           const Entry& en = chunk.entry[i];
           bool overlaps = true;
           for (int d = 0; d < Dim; ++d)
-            overlaps = overlaps && en.min[d] <= tmax[d] && en.upper()[d] >= tmin[d];
+            overlaps = overlaps && en.min[d] <= hi[d] && en.upper()[d] >= lo[d];
           if (!overlaps) continue;
           // Reported from one cell: the one holding the lower corner of the overlap of the box
           // and the query.
@@ -143,6 +154,33 @@ class BucketGrid {
     std::array<std::int32_t, Dim> first{}, last{};  // its range of cells
     bool live = false;
   };
+
+  using StoredBox = std::array<Stored, Dim>;
+  static_assert(std::is_same_v<Stored, double> || std::is_same_v<Stored, float>);
+  // The float next to f towards -infinity (step < 0) or +infinity (step > 0), f not NaN and not
+  // that infinity: one step of the bit pattern (std::nextafter is a library call).
+  static float next(float f, int step) {
+    if (f == 0) return static_cast<float>(step) * std::numeric_limits<float>::denorm_min();
+    const auto bits = std::bit_cast<std::uint32_t>(f);
+    return std::bit_cast<float>((f > 0) == (step > 0) ? bits + 1 : bits - 1);
+  }
+  // The nearest Stored value at most (at least) x: the stored box holds the given one.
+  static Stored down(double x) {
+    if constexpr (std::is_same_v<Stored, double>) {
+      return x;
+    } else {
+      const float f = static_cast<float>(x);
+      return static_cast<double>(f) > x ? next(f, -1) : f;
+    }
+  }
+  static Stored up(double x) {
+    if constexpr (std::is_same_v<Stored, double>) {
+      return x;
+    } else {
+      const float f = static_cast<float>(x);
+      return static_cast<double>(f) < x ? next(f, 1) : f;
+    }
+  }
 
   long index(double x, int k) const {
     const double t = (x - origin_[k]) * inv_h_;
@@ -194,10 +232,10 @@ class BucketGrid {
   // of its box, so a query tests it without reading the object's record.
   struct Corner {};  // the upper corner of a point: its lower one
   struct Entry {
-    Vec min{};
-    [[no_unique_address]] std::conditional_t<Points, Corner, Vec> max{};
+    StoredBox min{};
+    [[no_unique_address]] std::conditional_t<Points, Corner, StoredBox> max{};
     Id object = no_id;
-    const Vec& upper() const {
+    const StoredBox& upper() const {
       if constexpr (Points) {
         return min;
       } else {
