@@ -377,22 +377,31 @@ class Generator {
     const double radius_of_nodes =
         wide ? (height + delta1) * widen : height + std::max(node_radius * delta1, 0.5);
     const Vec radius = disc_box(t_inv, 1.05 * radius_of_nodes);
-    // Departure (speed): one search of the front sides per step, over a box that also holds
-    // every triangle and new point tried below (A and B, the candidate nodes, the new points
-    // at up to 1.5 height and their proximity discs of at most 0.5); the relevant nodes are
-    // the sides' first ends in the node box. The nodes had a grid of their own, and each test
-    // of step 5 and each proximity test searched again (about 4 searches a step).
-    const double gather =
-        std::max({radius_of_nodes, (wide ? 1.5 : 1.0) * height + 0.5, 0.5 * length}) * 1.05;
-    const Vec reach = disc_box(t_inv, gather);
+    // Departure (speed): one search of the front sides per step, over a box that holds every
+    // triangle and new point tried below and the discs their tests look in; the relevant nodes
+    // are the first ends of the sides found. (The nodes had a grid of their own, and each test
+    // of step 5 and each proximity test searched again: about 4 searches a step.) In the
+    // normal search the box holds A, B, the disc of the candidate nodes around P1 and the
+    // proximity discs (at most 0.5) of the new points at 0.6 to 1 height: a quarter of the
+    // area of the node box around M, which also reached behind AB.
+    Vec lo = pa.cwiseMin(pb), hi = pa.cwiseMax(pb);
+    auto hold = [&](const Vec& centre, double r) {  // the image of a normalized disc
+      const Vec c = m + t_inv * centre, e = disc_box(t_inv, r);
+      lo = lo.cwiseMin(c - e);
+      hi = hi.cwiseMax(c + e);
+    };
+    if (wide) {
+      hold(Vec::Zero(), 1.05 * std::max(radius_of_nodes, 1.5 * height + 0.5));
+    } else {
+      hold(p1, 1.05 * node_radius * delta1);
+      hold(0.8 * p1, 1.05 * (0.2 * height + 0.5));
+    }
     near_.clear();
-    side_index_.overlapping(
-        {m.x() - reach.x(), m.y() - reach.y()}, {m.x() + reach.x(), m.y() + reach.y()},
-        [&](Id other) {
-          if (other == s) return;
-          const Side& o = sides_[other];
-          near_.push_back({o.a, o.b, point(o.a), point(o.b), first_out_[o.a] == other});
-        });
+    side_index_.overlapping({lo.x(), lo.y()}, {hi.x(), hi.y()}, [&](Id other) {
+      if (other == s) return;
+      const Side& o = sides_[other];
+      near_.push_back({o.a, o.b, point(o.a), point(o.b), first_out_[o.a] == other});
+    });
     std::vector<Candidate>& candidates = candidates_;
     std::vector<Vec>& nearby = nearby_;  // relevant nodes in normalized space (proximity test)
     candidates.clear();
