@@ -386,9 +386,9 @@ class Generator {
     // area of the node box around M, which also reached behind AB.
     Vec lo = pa.cwiseMin(pb), hi = pa.cwiseMax(pb);
     auto hold = [&](const Vec& centre, double r) {  // the image of a normalized disc
-      const Vec c = m + t_inv * centre, e = disc_box(t_inv, r);
-      lo = lo.cwiseMin(c - e);
-      hi = hi.cwiseMax(c + e);
+      const Vec c = m + t_inv * centre, half = disc_box(t_inv, r);
+      lo = lo.cwiseMin(c - half);
+      hi = hi.cwiseMax(c + half);
     };
     if (wide) {
       hold(Vec::Zero(), 1.05 * std::max(radius_of_nodes, 1.5 * height + 0.5));
