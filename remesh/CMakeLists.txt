@@ -8,6 +8,9 @@ aftmesh_add_module(remesh
   PRIVATE_DEPS OpenMeshCore)
 # OpenMesh's Property.hh (push_back of a default-constructed VectorT) trips GCC 12's
 # -Wmaybe-uninitialized under the sanitizers' optimization, inside libstdc++ where SYSTEM
-# include directories do not reach (../shared/FACTS.md): off for the one file that uses it.
-set_source_files_properties(src/discrete_surface.cpp PROPERTIES COMPILE_OPTIONS
-  -Wno-maybe-uninitialized)
+# include directories do not reach (../shared/FACTS.md): off for the one file that uses it
+# (GCC only: clang, which builds the sanitizer preset, has no such warning).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/discrete_surface.cpp PROPERTIES COMPILE_OPTIONS
+    -Wno-maybe-uninitialized)
+endif()

@@ -12,8 +12,6 @@
 namespace aftmesh::predicates {
 namespace {
 
-constexpr double epsilon = 0x1p-53;  // half an ulp of 1: the unit round-off
-
 // Error-free transformations. Each writes a + b (or a * b) as x + y exactly, |y| <= ulp(x)/2.
 inline void two_sum(double a, double b, double& x, double& y) {
   x = a + b;

@@ -218,7 +218,9 @@ LengthTable tabulate(const Curve<Dim>& c, int s, const SizeField<Dim>& field, Id
   };
   // Pieces: enough that each is a small fraction of the local spacing.
   const double estimate = (speed(0.0) + 4 * speed(0.5) + speed(1.0)) / 6;
-  const int n = std::clamp(static_cast<int>(std::ceil(8 * estimate)), 8, 1 << 20);
+  // (Clamped as a double: a field asking for 10^9 sides or NaN does not fit an int.)
+  const double pieces = std::ceil(8 * estimate);
+  const int n = !(pieces > 8) ? 8 : pieces < (1 << 20) ? static_cast<int>(pieces) : 1 << 20;
   static constexpr double gx[3] = {0.1127016653792583, 0.5, 0.8872983346207417};
   static constexpr double gw[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
   LengthTable table;
