@@ -10,7 +10,8 @@ function(aftmesh_set_warnings target)
   endif()
 endfunction()
 
-if(AFTMESH_SANITIZE)
+# AFTMESH_FUZZ adds the same sanitizers below (preset asan sets both).
+if(AFTMESH_SANITIZE AND NOT AFTMESH_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()

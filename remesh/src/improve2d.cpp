@@ -343,17 +343,14 @@ std::size_t split_pass(Mesh2& m, const SizeField<2>& field, VertexTransforms& tv
     for (int i = 0; i < 3; ++i) {
       const Id d = n[3 * c + i];
       if (d == no_id || d < c || m.marker_of_cell(c) != m.marker_of_cell(d)) continue;
-      if (touched &&
-          !touched->looks(m.cell2vert[3 * c + (i + 1) % 3], m.cell2vert[3 * c + (i + 2) % 3]))
-        continue;
-      const double l =
-          tv.length(m, m.cell2vert[3 * c + (i + 1) % 3], m.cell2vert[3 * c + (i + 2) % 3]);
+      const Id a = m.cell2vert[3 * c + (i + 1) % 3], b = m.cell2vert[3 * c + (i + 2) % 3];
+      if (touched && !touched->looks(a, b)) continue;
+      const double l = tv.length(m, a, b);
       if (!(l > limit)) continue;
       if (tv.integrated) {
         // Split only where the halves are nearer the unit length than the side: where the
         // metric's length grows faster than the Euclidean one (a chord across a curved layer),
         // halving a side of length 1.8 leaves two of 0.5.
-        const Id a = m.cell2vert[3 * c + (i + 1) % 3], b = m.cell2vert[3 * c + (i + 2) % 3];
         const Vec mid = 0.5 * (m.point(a) + m.point(b));
         Id h = tv.where[a];
         const double la = edge_metric_length<2>(m.point(a), mid, field, &h, 1e-2);
