@@ -30,9 +30,11 @@
 //    tetrahedra around them are removed, their faces re-enter the front, and the front
 //    advances again from there ("re-fronting"), over a ball that grows with each round.
 //  - Searches (17.4.4 keeps one tree for the faces and one for the sides): one index of front
-//    faces serves steps 2 and 5 and near_front(), gathered once per step (twice when the first
-//    candidate fails); a retried face is skipped while the front near it has not changed
-//    (the same step would fail again). Both for speed; the decisions are the same.
+//    faces serves steps 2 and 5 and near_front(), searched once per step (twice when the
+//    nodes of step 4(a)'s second round are tried); the nodes are the vertices of the faces
+//    found. A retried face is skipped while the front near it has not changed (the same step
+//    would fail again). Both for speed; the decisions are the same.
+//  - Step 1: the smallest face by size classes, the newest first within a class (see Entry).
 #include <aftmesh/core/adt.hpp>
 #include <aftmesh/core/bucket_grid.hpp>
 #include <aftmesh/core/error.hpp>
@@ -71,6 +73,12 @@ using Box = std::array<double, 3>;
 
 // Step 4(a): front nodes within node_radius * delta1 of P1 are candidates (see above).
 constexpr double node_radius = 0.7;
+// A point o is off the plane of a triangle (x, y, z) when the determinant
+// ((y - x) x (z - x)) . (o - x), computed in floating point, exceeds plane_margin
+// |y - x| |z - x| |o - x|: its rounding error is below 9 eps (eps = 2^-53) times the sum of the
+// absolute values of its six terms, each at most |y - x| |z - x| |o - x|, so below 6e-15 times
+// that product; the margin is 160 times that. Nearer the plane, the exact predicates decide.
+constexpr double plane_margin = 1e-12;
 // Below this mean ratio (normalized space) a tetrahedron on an existing node is a sliver.
 constexpr double sliver = 0.15;
 
@@ -79,12 +87,25 @@ double ideal_distance(double mean_side) {
   return std::clamp(1.0, 0.7 * mean_side, 1.5 * mean_side);
 }
 
-// The heap of faces, smallest first (step 1); equal keys in the order they were queued.
+// The heap of faces, smallest first (step 1), by size classes: faces whose keys differ by
+// less than a factor e^0.25 (about 1.28) may count as one size, and within a class the face
+// queued last comes first. A departure on purpose: the chapter takes the smallest face, and
+// where the sizes are about equal (most of a mesh) that order jumps across the whole front, so
+// every step reads the search grid and the faces from memory afresh; the newest face is beside
+// the last tetrahedron, whose neighbourhood is still in the cache. The front 1.3 times faster
+// at 10^6 tetrahedra (bench/README.md), the quality the same or better.
+constexpr double size_class_width = 0.25;  // in log(key)
 struct Entry {
-  double key;
+  Entry(double key, Id f, std::uint64_t s)
+      : size_class(static_cast<int>(std::floor(std::log(key) / size_class_width))),
+        face(f),
+        stamp(s) {}
+  int size_class;
   Id face;
   std::uint64_t stamp;
-  bool operator>(const Entry& o) const { return key > o.key || (key == o.key && stamp > o.stamp); }
+  bool operator>(const Entry& o) const {
+    return size_class > o.size_class || (size_class == o.size_class && stamp < o.stamp);
+  }
 };
 
 template <class Index>
@@ -93,7 +114,6 @@ class Generator {
   Generator(const Front3& front, const SizeField<3>& field, const Aft3Options& options)
       : field_(field),
         options_(options),
-        nodes_(make_index<NodeIndex>(front)),
         face_index_(make_index<Index>(front)),
         changes_(make_index<Changes>(front)) {
     for (const Vec& p : front.points) add_vertex(p);
@@ -226,6 +246,12 @@ class Generator {
     std::uint64_t clock_ = 0;
     std::vector<std::uint64_t> stamp_;
   };
+  // A front face's vertices and their points, together: the searches read them for every
+  // face they find (from faces_ and the mesh's points, a cache miss each).
+  struct Geometry {
+    std::array<Vec, 3> p;
+    std::array<Id, 3> v;
+  };
   // A front face near the face being advanced, gathered once per step (see step()).
   struct Near {
     Id face;
@@ -265,6 +291,7 @@ class Generator {
     const Id v = mesh_.add_vertex(p);
     first_face_.push_back(no_id);
     degree_.push_back(0);
+    mark_.push_back(0);
     return v;
   }
 
@@ -312,6 +339,8 @@ class Generator {
     face.alive = true;
     face.key = face_key(v);
     face.stamp = ++queued_;
+    if (geometry_.size() <= f) geometry_.resize(std::size_t(f) + 1);
+    geometry_[f] = {{point(v[0]), point(v[1]), point(v[2])}, v};
     Box lo = box(point(v[0])), hi = lo;
     for (int k = 0; k < 3; ++k) {
       face.next[k] = first_face_[v[k]];
@@ -321,7 +350,7 @@ class Generator {
         lo[i] = std::min(lo[i], p[i]);
         hi[i] = std::max(hi[i], p[i]);
       }
-      if (degree_[v[k]]++ == 0) nodes_.insert(v[k], box(p), box(p));
+      ++degree_[v[k]];
     }
     face_index_.insert(f, lo, hi);
     changes_.touch(lo, hi);
@@ -346,7 +375,7 @@ class Generator {
         }
         link = &g.next[j];
       }
-      if (--degree_[v] == 0) nodes_.erase(v);
+      --degree_[v];
     }
     face_index_.erase(f);
     free_faces_.push_back(f);
@@ -368,8 +397,8 @@ class Generator {
   void gather(const Box& lo, const Box& hi) {
     near_.clear();
     face_index_.overlapping(lo, hi, [&](Id g) {
-      const auto& w = faces_[g].v;
-      Near n{g, w, {point(w[0]), point(w[1]), point(w[2])}, {}, {}};
+      const Geometry& e = geometry_[g];
+      Near n{g, e.v, e.p, {}, {}};
       n.lo = box(n.p[0].cwiseMin(n.p[1]).cwiseMin(n.p[2]));
       n.hi = box(n.p[0].cwiseMax(n.p[1]).cwiseMax(n.p[2]));
       near_.push_back(n);
@@ -475,6 +504,8 @@ class Generator {
       }
     std::array<int, 3> new_faces;  // k: the face abc[k], abc[k + 1], d
     std::array<Box, 3> face_lo, face_hi;
+    std::array<Vec, 3> face_normal;    // (y - x) x (d - x), x and y its first two vertices
+    std::array<double, 3> face_scale;  // for plane_margin, squared
     int faces = 0;
     for (int k = 0; k < 3; ++k) {
       const Id x = abc[k], y = abc[(k + 1) % 3];
@@ -484,6 +515,9 @@ class Generator {
         const Vec& py = *pabc[(k + 1) % 3];
         face_lo[faces] = box(px.cwiseMin(py).cwiseMin(pd));
         face_hi[faces] = box(px.cwiseMax(py).cwiseMax(pd));
+        const Vec e1 = py - px, e2 = pd - px;
+        face_normal[faces] = e1.cross(e2);
+        face_scale[faces] = plane_margin * plane_margin * e1.squaredNorm() * e2.squaredNorm();
         new_faces[faces++] = k;
       } else if (same_orientation(twin, x, y)) {
         return false;
@@ -500,6 +534,16 @@ class Generator {
         for (int i = 0; i < sides; ++i) {
           if (disjoint(side_lo[i], side_hi[i], g.lo, g.hi)) continue;
           const int k = new_sides[i];
+          // As below for the new faces: a side with one end on the front face, its other end
+          // plainly off the face's plane, does not meet it elsewhere.
+          const bool on_face = abc[k] == w[0] || abc[k] == w[1] || abc[k] == w[2];
+          if (on_face) {  // (d on it too: r = 0, and segment_conflict says no)
+            const Vec e1 = g.p[1] - g.p[0], e2 = g.p[2] - g.p[0], r = pd - g.p[0];
+            const double det = e1.cross(e2).dot(r);
+            if (det * det >
+                plane_margin * plane_margin * e1.squaredNorm() * e2.squaredNorm() * r.squaredNorm())
+              continue;
+          }
           if (segment_conflict(abc[k], dd, *pabc[k], pd, w[0], w[1], w[2], g.p[0], g.p[1], g.p[2]))
             return false;
         }
@@ -510,11 +554,28 @@ class Generator {
       for (int k = 0; k < 3; ++k) {
         const Id u = w[k], v = w[(k + 1) % 3];
         if (u > v) continue;
+        // A side between two of the tetrahedron's vertices is one of its edges: it meets a
+        // new face only at their common vertices (the tetrahedron is not flat).
+        const bool u_on = u == a || u == b || u == c || u == d;
+        const bool v_on = v == a || v == b || v == c || v == d;
+        if (u_on && v_on) continue;
         const Vec &pu = g.p[k], &pv = g.p[(k + 1) % 3];
         const Box edge_lo = box(pu.cwiseMin(pv)), edge_hi = box(pu.cwiseMax(pv));
         for (int i = 0; i < faces; ++i) {
           if (disjoint(edge_lo, edge_hi, face_lo[i], face_hi[i])) continue;
           const int j = new_faces[i];
+          // A side with one end on the face meets it elsewhere only when its other end o
+          // lies in the face's plane (segment_conflict); most are plainly off it, which the
+          // determinant below shows without a call (the filter: see plane_margin).
+          const Id x = abc[j], y = abc[(j + 1) % 3];
+          const bool u_shared = u == x || u == y || u == dd;
+          const bool v_shared = v == x || v == y || v == dd;
+          if (u_shared != v_shared) {
+            const Vec& o = u_shared ? pv : pu;
+            const Vec r = o - *pabc[j];
+            const double det = face_normal[i].dot(r);
+            if (det * det > face_scale[i] * r.squaredNorm()) continue;
+          }
           if (segment_conflict(u, v, pu, pv, abc[j], abc[(j + 1) % 3], dd, *pabc[j],
                                *pabc[(j + 1) % 3], pd))
             return false;
@@ -599,61 +660,80 @@ class Generator {
     const Vec p1 = height * n;
     const double delta1 = std::max({(p1 - a).norm(), (p1 - b).norm(), (p1 - c).norm()});
     const double far_vertex = std::max({ra, rb, rc});  // |D|, D the vertex furthest from M
-    // The relevant nodes: within height + r of M, r as in aft2d.cpp.
-    const double reach = wide ? 1.05 * (1.5 * height + delta1) * widen
-                              : 1.05 * (height + std::max(node_radius * delta1, 0.5));
-    const Vec radius = ball_box(t_inv, reach);
-    Box region_lo = box(m - radius), region_hi = box(m + radius);
+    // Step 4(b): the new points along the height (placed after the nodes below); step 6: T^-1.
     candidates_.clear();
-    nearby_.clear();
-    nodes_.overlapping(box(m - radius), box(m + radius), [&](Id v) {
-      if (v == ia || v == ib || v == ic) return;
-      const Vec q = t * (point(v) - m);
-      nearby_.push_back(q);
-      const double along = q.dot(n);
-      if (along <= 0) return;  // not on the domain side
-      if (!wide && (q - p1).norm() >= node_radius * delta1) return;
-      // Step 4(a): the sphere through D and Q with its centre on the line M-P1; the centre's
-      // height along n orders the candidates, the lowest first.
-      double order = (q.squaredNorm() - far_vertex * far_vertex) / (2 * along);
-      const double quality = tetrahedron_mean_ratio({a.data(), b.data(), c.data(), q.data()});
-      if (wide)
-        order = -quality;  // recovery: the best-shaped tetrahedron first
-      else if (quality < sliver)
-        return;
-      candidates_.push_back({order, v, q, point(v)});
-    });
-    std::stable_sort(candidates_.begin(), candidates_.end(),
-                     [](const Candidate& x, const Candidate& y) { return x.order < y.order; });
-    // Step 4(b): new points along the height, after the nodes.
     const int heights = wide ? 9 : 3;
     for (int k = 0; k < heights; ++k) {
       const double s = wide ? 1.5 - 0.125 * k : 1.0 - 0.2 * k;
-      candidates_.push_back({0, no_id, s * p1, m + t_inv * (s * p1)});  // step 6: T^-1
+      candidates_.push_back({0, no_id, s * p1, m + t_inv * (s * p1)});
     }
-    // Step 5's search: the front faces whose boxes meet the box of the face and a candidate
-    // (for a new point, with the ball that near_front() looks in, of normalized radius 0.5 at
-    // most). First for the first candidate alone, which is accepted in most steps; when it is
-    // not, once for all the others. A search per test, as 17.4.4 has it, looked at the same
-    // faces up to a dozen times per step.
+    // One search of the front faces serves steps 2, 4 and 5: its box holds the face, the
+    // relevant nodes (within node_radius delta1 of P1; for the recovery search, within the
+    // radius below of M) and each new point with the ball that near_front() and the crowding
+    // test look in (normalized radius 0.5 at most). Every front node is a vertex of a front
+    // face whose box holds it, so the nodes in the box are among the vertices of the faces
+    // found; and the faces that step 5 must see for a tetrahedron inside the box are all
+    // found too. (One search of the nodes and one or two of the faces, as before, read the
+    // same buckets up to three times.)
     const Box face_lo = box(pa.cwiseMin(pb).cwiseMin(pc));
     const Box face_hi = box(pa.cwiseMax(pb).cwiseMax(pc));
     const Vec crowd = ball_box(t_inv, 0.5);
-    auto widen_by = [&](Box& lo, Box& hi, const Candidate& cand) {
-      const Vec r = cand.node == no_id ? crowd : Vec::Zero();
+    auto widen_by = [](Box& lo, Box& hi, const Vec& centre, const Vec& r) {
       for (int i = 0; i < 3; ++i) {
-        lo[i] = std::min(lo[i], cand.physical[i] - r[i]);
-        hi[i] = std::max(hi[i], cand.physical[i] + r[i]);
+        lo[i] = std::min(lo[i], centre[i] - r[i]);
+        hi[i] = std::max(hi[i], centre[i] + r[i]);
       }
     };
-    for (std::size_t k = 0; k < candidates_.size(); ++k) {
-      const Candidate& cand = candidates_[k];
-      if (k < 2) {
-        Box lo = face_lo, hi = face_hi;
-        for (std::size_t j = k; j < (k == 0 ? 1 : candidates_.size()); ++j)
-          widen_by(lo, hi, candidates_[j]);
-        gather(lo, hi);
+    Box lo = face_lo, hi = face_hi;
+    if (wide)
+      widen_by(lo, hi, m, ball_box(t_inv, 1.05 * (1.5 * height + delta1) * widen));
+    else
+      widen_by(lo, hi, m + t_inv * p1, ball_box(t_inv, node_radius * delta1));
+    for (const Candidate& cand : candidates_) widen_by(lo, hi, cand.physical, crowd);
+    gather(lo, hi);
+    const Box region_lo = lo, region_hi = hi;  // what a failure depended on (run())
+    // Step 4(a): the nodes, each once (mark_), the face's own aside.
+    if (++mark_clock_ == 0) {
+      std::fill(mark_.begin(), mark_.end(), 0);
+      mark_clock_ = 1;
+    }
+    mark_[ia] = mark_[ib] = mark_[ic] = mark_clock_;
+    nearby_.clear();
+    const std::size_t first_node = candidates_.size();
+    more_.clear();
+    for (const Near& g : near_)
+      for (int k = 0; k < 3; ++k) {
+        const Id v = g.v[k];
+        if (mark_[v] == mark_clock_) continue;
+        mark_[v] = mark_clock_;
+        const Vec q = t * (g.p[k] - m);
+        nearby_.push_back(q);
+        const double along = q.dot(n);
+        if (along <= 0) continue;  // not on the domain side
+        // The sphere through D and Q with its centre on the line M-P1; the centre's height
+        // along n orders the candidates, the lowest first.
+        const double order = (q.squaredNorm() - far_vertex * far_vertex) / (2 * along);
+        if (!wide && (q - p1).norm() >= node_radius * delta1) {
+          more_.push_back({order, v, q, g.p[k]});  // tried last, see below
+          continue;
+        }
+        bool inside = true;
+        for (int i = 0; i < 3; ++i) inside = inside && g.p[k][i] >= lo[i] && g.p[k][i] <= hi[i];
+        if (!inside) continue;  // (a node within the radius is inside)
+        const double quality = tetrahedron_mean_ratio({a.data(), b.data(), c.data(), q.data()});
+        if (wide)
+          candidates_.push_back({-quality, v, q, g.p[k]});  // the best shape first
+        else if (quality >= sliver)
+          candidates_.push_back({order, v, q, g.p[k]});
       }
+    // By order, then id; the nodes before the new points.
+    auto by_order = [](const Candidate& x, const Candidate& y) {
+      return x.order < y.order || (x.order == y.order && x.node < y.node);
+    };
+    std::sort(candidates_.begin() + std::ptrdiff_t(first_node), candidates_.end(), by_order);
+    std::rotate(candidates_.begin(), candidates_.begin() + std::ptrdiff_t(first_node),
+                candidates_.end());
+    for (const Candidate& cand : candidates_) {
       if (cand.node != no_id) {
         if (consistent(f, cand.physical, cand.node)) {
           ++stats_.existing_node_chosen;
@@ -678,57 +758,40 @@ class Generator {
         return true;
       }
     }
-    // Step 4(a) once more, when every candidate above failed: the nodes of the front faces
-    // gathered for step 5 (on the positive side, beyond the nodes tried, no sliver), in the
-    // same order. Most steps fail beside a front face that meets the face at a concave
-    // side: the new points lie too close to it and its far vertex, which closes the side,
-    // lies 0.7 to 1.2 delta1 from P1 (beyond the node radius, which must stay small: larger,
-    // it coarsens the mesh). Waiting does not help: the face next to it fails the same way.
-    if (!wide) {
-      const auto more = candidates_.end() - candidates_.begin();
-      for (const Near& g : near_)
-        for (int k = 0; k < 3; ++k) {
-          const Id v = g.v[k];
-          if (v == ia || v == ib || v == ic) continue;
-          const Vec q = t * (g.p[k] - m);
-          const double along = q.dot(n);
-          if (along <= 0 || (q - p1).norm() < node_radius * delta1) continue;
-          if (tetrahedron_mean_ratio({a.data(), b.data(), c.data(), q.data()}) < sliver) continue;
-          const double order = (q.squaredNorm() - far_vertex * far_vertex) / (2 * along);
-          candidates_.push_back({order, v, q, g.p[k]});
+    // Step 4(a) once more, when every candidate above failed: the other nodes of the front
+    // faces found (on the positive side, beyond the node radius, no sliver), in the same
+    // order. Most steps fail beside a front face that meets the face at a concave side: the
+    // new points lie too close to it and its far vertex, which closes the side, lies 0.7 to
+    // 1.2 delta1 from P1 (beyond the node radius, which must stay small: larger, it coarsens
+    // the mesh). Waiting does not help: the face next to it fails the same way. Step 5 needs
+    // the faces around each; a second search finds them.
+    Box more_lo = region_lo, more_hi = region_hi;
+    more_.erase(
+        std::remove_if(
+            more_.begin(), more_.end(),
+            [&](const Candidate& cand) {
+              const Vec& q = cand.normalized;
+              return tetrahedron_mean_ratio({a.data(), b.data(), c.data(), q.data()}) < sliver;
+            }),
+        more_.end());
+    if (!more_.empty()) {
+      std::sort(more_.begin(), more_.end(), by_order);
+      Box lo2 = face_lo, hi2 = face_hi;
+      for (const Candidate& cand : more_) widen_by(lo2, hi2, cand.physical, Vec::Zero());
+      gather(lo2, hi2);
+      for (const Candidate& cand : more_)
+        if (consistent(f, cand.physical, cand.node)) {
+          ++stats_.existing_node_chosen;
+          accept(f, cand.node);
+          return true;
         }
-      // By order, then id (near_'s order is the index's; a node comes once per face).
-      std::sort(candidates_.begin() + more, candidates_.end(),
-                [](const Candidate& x, const Candidate& y) {
-                  return x.order < y.order || (x.order == y.order && x.node < y.node);
-                });
-      candidates_.erase(
-          std::unique(candidates_.begin() + more, candidates_.end(),
-                      [](const Candidate& x, const Candidate& y) { return x.node == y.node; }),
-          candidates_.end());
-      if (candidates_.begin() + more != candidates_.end()) {
-        Box lo = face_lo, hi = face_hi;
-        for (auto it = candidates_.begin() + more; it != candidates_.end(); ++it)
-          widen_by(lo, hi, *it);
-        gather(lo, hi);
-        for (auto it = candidates_.begin() + more; it != candidates_.end(); ++it)
-          if (consistent(f, it->physical, it->node)) {
-            ++stats_.existing_node_chosen;
-            accept(f, it->node);
-            return true;
-          }
-      }
+      widen_by(more_lo, more_hi, Vec(lo2[0], lo2[1], lo2[2]), Vec::Zero());
+      widen_by(more_lo, more_hi, Vec(hi2[0], hi2[1], hi2[2]), Vec::Zero());
     }
-    // What this failure depended on, for the retries (run()).
-    for (int i = 0; i < 3; ++i) {
-      region_lo[i] = std::min(region_lo[i], face_lo[i]);
-      region_hi[i] = std::max(region_hi[i], face_hi[i]);
-    }
-    for (const Candidate& cand : candidates_) widen_by(region_lo, region_hi, cand);
     Face& face = faces_[f];
     face.failed_at = changes_.now();
-    face.region_lo = region_lo;
-    face.region_hi = region_hi;
+    face.region_lo = more_lo;
+    face.region_hi = more_hi;
     return false;
   }
 
@@ -957,22 +1020,23 @@ class Generator {
   const Aft3Options& options_;
   Mesh3 mesh_;
   std::vector<Face> faces_;
+  std::vector<Geometry> geometry_;  // per face of faces_
   std::vector<Id> neighbours_;
   std::vector<bool> alive_cell_;
   std::size_t live_cells_ = 0;
   std::vector<Id> first_face_;  // per vertex: the first front face that has it
   std::vector<int> degree_;     // per vertex: the front faces that have it
   Id first_interior_ = 0;
-  // Front nodes and faces for the searches of steps 2 and 5. 17.4.4 keeps one tree for the
-  // faces and one for the sides; here the faces' index serves for the sides too (every front
-  // side is a side of a front face, see consistent()), and the nodes have their own.
-  using NodeIndex =
-      std::conditional_t<std::is_same_v<Index, BucketGrid<3>>, BucketGrid<3, true>, Index>;
-  NodeIndex nodes_;
+  // Front faces for the searches of steps 2 and 5. 17.4.4 keeps one tree for the faces and one
+  // for the sides; here the faces' index serves for the sides and the nodes too (every front
+  // side and node is on a front face, see consistent() and step()).
   Index face_index_;
   Changes changes_;
   std::vector<Candidate> candidates_;
+  std::vector<Candidate> more_;  // step(): the nodes tried last
   std::vector<Vec> nearby_;
+  std::vector<std::uint32_t> mark_;  // per vertex: mark_clock_ once step() has seen it
+  std::uint32_t mark_clock_ = 0;
   std::vector<Near> near_;
   std::vector<Id> free_faces_;
   std::uint64_t queued_ = 0;

@@ -148,7 +148,7 @@ TEST(Aft3d, ARunPastTheTetrahedronLimitStallsAndSaysWhere) {
 // same, and the neighbours survive the removals.
 TEST(Aft3d, FacesLeftOverAreClosedOrReFronted) {
   std::size_t cavities = 0, refronts = 0, removed = 0;
-  for (int seed : {3, 11}) {  // seed 3 closes a cavity, seed 11 re-fronts once
+  for (int seed : {9, 58}) {  // seed 9 closes a cavity, seed 58 re-fronts once
     const RandomSurface r = test::random_closed_surface(seed);
     SCOPED_TRACE(r.description);
     const ConstantSizeField<3> field(MeshParameters<3>::isotropic(r.spacing));

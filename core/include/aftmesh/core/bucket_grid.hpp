@@ -20,9 +20,9 @@
 namespace aftmesh {
 
 // Points = true: every stored box is a point (min == max), and the entries keep one corner
-// (24 bytes instead of 40 in 2D, so scans read less).
-// Stored = float: the entries keep the boxes rounded outwards to floats (20 bytes instead of 40
-// in 2D, 28 instead of 56 in 3D), so a query may also report boxes that miss it by a rounding
+// (32 bytes instead of 48 in 2D, so scans read less).
+// Stored = float: the entries keep the boxes rounded outwards to floats (28 bytes instead of 48
+// in 2D, 40 instead of 64 in 3D), so a query may also report boxes that miss it by a rounding
 // error of the float: for callers that test what they are given exactly anyway.
 template <int Dim, bool Points = false, class Stored = double>
 class BucketGrid {
@@ -69,6 +69,7 @@ class BucketGrid {
       o.first[k] = static_cast<std::int32_t>(index(entry.min[k], k));
       o.last[k] = static_cast<std::int32_t>(index(entry.upper()[k], k));
     }
+    entry.first = o.first;
     for_cells(o.first, o.last, [&](std::size_t c) {
       Id h = head_[c];
       if (h == no_id || chunks_[h].count == chunk_size) {  // a chunk from the pool
@@ -134,15 +135,17 @@ class BucketGrid {
         for (std::uint32_t i = 0; i < chunk.count; ++i) {
           // The box is in the entry: no look-up of the object (a cache miss per entry).
           const Entry& en = chunk.entry[i];
+          // Without short cuts (&, not &&): one branch per entry, where most entries miss and
+          // the branches of a short-cut test are mispredicted often.
           bool overlaps = true;
           for (int d = 0; d < Dim; ++d)
-            overlaps = overlaps && en.min[d] <= hi[d] && en.upper()[d] >= lo[d];
+            overlaps = overlaps & (en.min[d] <= hi[d]) & (en.upper()[d] >= lo[d]);
           if (!overlaps) continue;
           // Reported from one cell: the one holding the lower corner of the overlap of the box
           // and the query.
           bool reference = true;
           for (int d = 0; d < Dim; ++d)
-            reference = reference && std::max<long>(index(en.min[d], d), first[d]) == at[d];
+            reference = reference & (std::max(en.first[d], first[d]) == at[d]);
           if (reference) visit(en.object);
         }
       }
@@ -234,6 +237,9 @@ class BucketGrid {
   struct Entry {
     StoredBox min{};
     [[no_unique_address]] std::conditional_t<Points, Corner, StoredBox> max{};
+    // The cell of the lower corner (the query's reference test would compute it from min
+    // otherwise, at some 15 instructions a coordinate, for each entry whose box meets it).
+    std::array<std::int32_t, Dim> first{};
     Id object = no_id;
     const StoredBox& upper() const {
       if constexpr (Points) {
