@@ -30,10 +30,11 @@
 //    tetrahedra around them are removed, their faces re-enter the front, and the front
 //    advances again from there ("re-fronting"), over a ball that grows with each round.
 //  - Searches (17.4.4 keeps one tree for the faces and one for the sides): one index of front
-//    faces serves steps 2 and 5 and near_front(), searched once per step (twice when the
-//    nodes of step 4(a)'s second round are tried); the nodes are the vertices of the faces
-//    found. A retried face is skipped while the front near it has not changed (the same step
-//    would fail again). Both for speed; the decisions are the same.
+//    faces serves steps 2 and 5 and near_front(), gathered once per step (twice when the first
+//    candidate fails); a retried face is skipped while the front near it has not changed
+//    (the same step would fail again). Both for speed; the decisions are the same. (One
+//    search per step, the nodes taken from the faces found, was tried: its box must hold
+//    every candidate, and the front took 4% longer.)
 //  - Step 1: the smallest face by size classes, the newest first within a class (see Entry).
 #include <aftmesh/core/adt.hpp>
 #include <aftmesh/core/bucket_grid.hpp>
@@ -114,6 +115,7 @@ class Generator {
   Generator(const Front3& front, const SizeField<3>& field, const Aft3Options& options)
       : field_(field),
         options_(options),
+        nodes_(make_index<NodeIndex>(front)),
         face_index_(make_index<Index>(front)),
         changes_(make_index<Changes>(front)) {
     for (const Vec& p : front.points) add_vertex(p);
@@ -246,12 +248,6 @@ class Generator {
     std::uint64_t clock_ = 0;
     std::vector<std::uint64_t> stamp_;
   };
-  // A front face's vertices and their points, together: the searches read them for every
-  // face they find (from faces_ and the mesh's points, a cache miss each).
-  struct Geometry {
-    std::array<Vec, 3> p;
-    std::array<Id, 3> v;
-  };
   // A front face near the face being advanced, gathered once per step (see step()).
   struct Near {
     Id face;
@@ -291,7 +287,6 @@ class Generator {
     const Id v = mesh_.add_vertex(p);
     first_face_.push_back(no_id);
     degree_.push_back(0);
-    mark_.push_back(0);
     return v;
   }
 
@@ -339,8 +334,6 @@ class Generator {
     face.alive = true;
     face.key = face_key(v);
     face.stamp = ++queued_;
-    if (geometry_.size() <= f) geometry_.resize(std::size_t(f) + 1);
-    geometry_[f] = {{point(v[0]), point(v[1]), point(v[2])}, v};
     Box lo = box(point(v[0])), hi = lo;
     for (int k = 0; k < 3; ++k) {
       face.next[k] = first_face_[v[k]];
@@ -350,7 +343,7 @@ class Generator {
         lo[i] = std::min(lo[i], p[i]);
         hi[i] = std::max(hi[i], p[i]);
       }
-      ++degree_[v[k]];
+      if (degree_[v[k]]++ == 0) nodes_.insert(v[k], box(p), box(p));
     }
     face_index_.insert(f, lo, hi);
     changes_.touch(lo, hi);
@@ -375,7 +368,7 @@ class Generator {
         }
         link = &g.next[j];
       }
-      --degree_[v];
+      if (--degree_[v] == 0) nodes_.erase(v);
     }
     face_index_.erase(f);
     free_faces_.push_back(f);
@@ -397,8 +390,8 @@ class Generator {
   void gather(const Box& lo, const Box& hi) {
     near_.clear();
     face_index_.overlapping(lo, hi, [&](Id g) {
-      const Geometry& e = geometry_[g];
-      Near n{g, e.v, e.p, {}, {}};
+      const auto& w = faces_[g].v;
+      Near n{g, w, {point(w[0]), point(w[1]), point(w[2])}, {}, {}};
       n.lo = box(n.p[0].cwiseMin(n.p[1]).cwiseMin(n.p[2]));
       n.hi = box(n.p[0].cwiseMax(n.p[1]).cwiseMax(n.p[2]));
       near_.push_back(n);
@@ -660,80 +653,61 @@ class Generator {
     const Vec p1 = height * n;
     const double delta1 = std::max({(p1 - a).norm(), (p1 - b).norm(), (p1 - c).norm()});
     const double far_vertex = std::max({ra, rb, rc});  // |D|, D the vertex furthest from M
-    // Step 4(b): the new points along the height (placed after the nodes below); step 6: T^-1.
+    // The relevant nodes: within height + r of M, r as in aft2d.cpp.
+    const double reach = wide ? 1.05 * (1.5 * height + delta1) * widen
+                              : 1.05 * (height + std::max(node_radius * delta1, 0.5));
+    const Vec radius = ball_box(t_inv, reach);
+    Box region_lo = box(m - radius), region_hi = box(m + radius);
     candidates_.clear();
+    nearby_.clear();
+    nodes_.overlapping(box(m - radius), box(m + radius), [&](Id v) {
+      if (v == ia || v == ib || v == ic) return;
+      const Vec q = t * (point(v) - m);
+      nearby_.push_back(q);
+      const double along = q.dot(n);
+      if (along <= 0) return;  // not on the domain side
+      if (!wide && (q - p1).norm() >= node_radius * delta1) return;
+      // Step 4(a): the sphere through D and Q with its centre on the line M-P1; the centre's
+      // height along n orders the candidates, the lowest first.
+      double order = (q.squaredNorm() - far_vertex * far_vertex) / (2 * along);
+      const double quality = tetrahedron_mean_ratio({a.data(), b.data(), c.data(), q.data()});
+      if (wide)
+        order = -quality;  // recovery: the best-shaped tetrahedron first
+      else if (quality < sliver)
+        return;
+      candidates_.push_back({order, v, q, point(v)});
+    });
+    std::stable_sort(candidates_.begin(), candidates_.end(),
+                     [](const Candidate& x, const Candidate& y) { return x.order < y.order; });
+    // Step 4(b): new points along the height, after the nodes.
     const int heights = wide ? 9 : 3;
     for (int k = 0; k < heights; ++k) {
       const double s = wide ? 1.5 - 0.125 * k : 1.0 - 0.2 * k;
-      candidates_.push_back({0, no_id, s * p1, m + t_inv * (s * p1)});
+      candidates_.push_back({0, no_id, s * p1, m + t_inv * (s * p1)});  // step 6: T^-1
     }
-    // One search of the front faces serves steps 2, 4 and 5: its box holds the face, the
-    // relevant nodes (within node_radius delta1 of P1; for the recovery search, within the
-    // radius below of M) and each new point with the ball that near_front() and the crowding
-    // test look in (normalized radius 0.5 at most). Every front node is a vertex of a front
-    // face whose box holds it, so the nodes in the box are among the vertices of the faces
-    // found; and the faces that step 5 must see for a tetrahedron inside the box are all
-    // found too. (One search of the nodes and one or two of the faces, as before, read the
-    // same buckets up to three times.)
+    // Step 5's search: the front faces whose boxes meet the box of the face and a candidate
+    // (for a new point, with the ball that near_front() looks in, of normalized radius 0.5 at
+    // most). First for the first candidate alone, which is accepted in most steps; when it is
+    // not, once for all the others. A search per test, as 17.4.4 has it, looked at the same
+    // faces up to a dozen times per step.
     const Box face_lo = box(pa.cwiseMin(pb).cwiseMin(pc));
     const Box face_hi = box(pa.cwiseMax(pb).cwiseMax(pc));
     const Vec crowd = ball_box(t_inv, 0.5);
-    auto widen_by = [](Box& lo, Box& hi, const Vec& centre, const Vec& r) {
+    auto widen_by = [&](Box& lo, Box& hi, const Candidate& cand) {
+      const Vec r = cand.node == no_id ? crowd : Vec::Zero();
       for (int i = 0; i < 3; ++i) {
-        lo[i] = std::min(lo[i], centre[i] - r[i]);
-        hi[i] = std::max(hi[i], centre[i] + r[i]);
+        lo[i] = std::min(lo[i], cand.physical[i] - r[i]);
+        hi[i] = std::max(hi[i], cand.physical[i] + r[i]);
       }
     };
-    Box lo = face_lo, hi = face_hi;
-    if (wide)
-      widen_by(lo, hi, m, ball_box(t_inv, 1.05 * (1.5 * height + delta1) * widen));
-    else
-      widen_by(lo, hi, m + t_inv * p1, ball_box(t_inv, node_radius * delta1));
-    for (const Candidate& cand : candidates_) widen_by(lo, hi, cand.physical, crowd);
-    gather(lo, hi);
-    const Box region_lo = lo, region_hi = hi;  // what a failure depended on (run())
-    // Step 4(a): the nodes, each once (mark_), the face's own aside.
-    if (++mark_clock_ == 0) {
-      std::fill(mark_.begin(), mark_.end(), 0);
-      mark_clock_ = 1;
-    }
-    mark_[ia] = mark_[ib] = mark_[ic] = mark_clock_;
-    nearby_.clear();
-    const std::size_t first_node = candidates_.size();
-    more_.clear();
-    for (const Near& g : near_)
-      for (int k = 0; k < 3; ++k) {
-        const Id v = g.v[k];
-        if (mark_[v] == mark_clock_) continue;
-        mark_[v] = mark_clock_;
-        const Vec q = t * (g.p[k] - m);
-        nearby_.push_back(q);
-        const double along = q.dot(n);
-        if (along <= 0) continue;  // not on the domain side
-        // The sphere through D and Q with its centre on the line M-P1; the centre's height
-        // along n orders the candidates, the lowest first.
-        const double order = (q.squaredNorm() - far_vertex * far_vertex) / (2 * along);
-        if (!wide && (q - p1).norm() >= node_radius * delta1) {
-          more_.push_back({order, v, q, g.p[k]});  // tried last, see below
-          continue;
-        }
-        bool inside = true;
-        for (int i = 0; i < 3; ++i) inside = inside && g.p[k][i] >= lo[i] && g.p[k][i] <= hi[i];
-        if (!inside) continue;  // (a node within the radius is inside)
-        const double quality = tetrahedron_mean_ratio({a.data(), b.data(), c.data(), q.data()});
-        if (wide)
-          candidates_.push_back({-quality, v, q, g.p[k]});  // the best shape first
-        else if (quality >= sliver)
-          candidates_.push_back({order, v, q, g.p[k]});
+    for (std::size_t k = 0; k < candidates_.size(); ++k) {
+      const Candidate& cand = candidates_[k];
+      if (k < 2) {
+        Box lo = face_lo, hi = face_hi;
+        for (std::size_t j = k; j < (k == 0 ? 1 : candidates_.size()); ++j)
+          widen_by(lo, hi, candidates_[j]);
+        gather(lo, hi);
       }
-    // By order, then id; the nodes before the new points.
-    auto by_order = [](const Candidate& x, const Candidate& y) {
-      return x.order < y.order || (x.order == y.order && x.node < y.node);
-    };
-    std::sort(candidates_.begin() + std::ptrdiff_t(first_node), candidates_.end(), by_order);
-    std::rotate(candidates_.begin(), candidates_.begin() + std::ptrdiff_t(first_node),
-                candidates_.end());
-    for (const Candidate& cand : candidates_) {
       if (cand.node != no_id) {
         if (consistent(f, cand.physical, cand.node)) {
           ++stats_.existing_node_chosen;
@@ -758,40 +732,57 @@ class Generator {
         return true;
       }
     }
-    // Step 4(a) once more, when every candidate above failed: the other nodes of the front
-    // faces found (on the positive side, beyond the node radius, no sliver), in the same
-    // order. Most steps fail beside a front face that meets the face at a concave side: the
-    // new points lie too close to it and its far vertex, which closes the side, lies 0.7 to
-    // 1.2 delta1 from P1 (beyond the node radius, which must stay small: larger, it coarsens
-    // the mesh). Waiting does not help: the face next to it fails the same way. Step 5 needs
-    // the faces around each; a second search finds them.
-    Box more_lo = region_lo, more_hi = region_hi;
-    more_.erase(
-        std::remove_if(
-            more_.begin(), more_.end(),
-            [&](const Candidate& cand) {
-              const Vec& q = cand.normalized;
-              return tetrahedron_mean_ratio({a.data(), b.data(), c.data(), q.data()}) < sliver;
-            }),
-        more_.end());
-    if (!more_.empty()) {
-      std::sort(more_.begin(), more_.end(), by_order);
-      Box lo2 = face_lo, hi2 = face_hi;
-      for (const Candidate& cand : more_) widen_by(lo2, hi2, cand.physical, Vec::Zero());
-      gather(lo2, hi2);
-      for (const Candidate& cand : more_)
-        if (consistent(f, cand.physical, cand.node)) {
-          ++stats_.existing_node_chosen;
-          accept(f, cand.node);
-          return true;
+    // Step 4(a) once more, when every candidate above failed: the nodes of the front faces
+    // gathered for step 5 (on the positive side, beyond the nodes tried, no sliver), in the
+    // same order. Most steps fail beside a front face that meets the face at a concave
+    // side: the new points lie too close to it and its far vertex, which closes the side,
+    // lies 0.7 to 1.2 delta1 from P1 (beyond the node radius, which must stay small: larger,
+    // it coarsens the mesh). Waiting does not help: the face next to it fails the same way.
+    if (!wide) {
+      const auto more = candidates_.end() - candidates_.begin();
+      for (const Near& g : near_)
+        for (int k = 0; k < 3; ++k) {
+          const Id v = g.v[k];
+          if (v == ia || v == ib || v == ic) continue;
+          const Vec q = t * (g.p[k] - m);
+          const double along = q.dot(n);
+          if (along <= 0 || (q - p1).norm() < node_radius * delta1) continue;
+          if (tetrahedron_mean_ratio({a.data(), b.data(), c.data(), q.data()}) < sliver) continue;
+          const double order = (q.squaredNorm() - far_vertex * far_vertex) / (2 * along);
+          candidates_.push_back({order, v, q, g.p[k]});
         }
-      widen_by(more_lo, more_hi, Vec(lo2[0], lo2[1], lo2[2]), Vec::Zero());
-      widen_by(more_lo, more_hi, Vec(hi2[0], hi2[1], hi2[2]), Vec::Zero());
+      // By order, then id (near_'s order is the index's; a node comes once per face).
+      std::sort(candidates_.begin() + more, candidates_.end(),
+                [](const Candidate& x, const Candidate& y) {
+                  return x.order < y.order || (x.order == y.order && x.node < y.node);
+                });
+      candidates_.erase(
+          std::unique(candidates_.begin() + more, candidates_.end(),
+                      [](const Candidate& x, const Candidate& y) { return x.node == y.node; }),
+          candidates_.end());
+      if (candidates_.begin() + more != candidates_.end()) {
+        Box lo = face_lo, hi = face_hi;
+        for (auto it = candidates_.begin() + more; it != candidates_.end(); ++it)
+          widen_by(lo, hi, *it);
+        gather(lo, hi);
+        for (auto it = candidates_.begin() + more; it != candidates_.end(); ++it)
+          if (consistent(f, it->physical, it->node)) {
+            ++stats_.existing_node_chosen;
+            accept(f, it->node);
+            return true;
+          }
+      }
     }
+    // What this failure depended on, for the retries (run()).
+    for (int i = 0; i < 3; ++i) {
+      region_lo[i] = std::min(region_lo[i], face_lo[i]);
+      region_hi[i] = std::max(region_hi[i], face_hi[i]);
+    }
+    for (const Candidate& cand : candidates_) widen_by(region_lo, region_hi, cand);
     Face& face = faces_[f];
     face.failed_at = changes_.now();
-    face.region_lo = more_lo;
-    face.region_hi = more_hi;
+    face.region_lo = region_lo;
+    face.region_hi = region_hi;
     return false;
   }
 
@@ -1020,23 +1011,22 @@ class Generator {
   const Aft3Options& options_;
   Mesh3 mesh_;
   std::vector<Face> faces_;
-  std::vector<Geometry> geometry_;  // per face of faces_
   std::vector<Id> neighbours_;
   std::vector<bool> alive_cell_;
   std::size_t live_cells_ = 0;
   std::vector<Id> first_face_;  // per vertex: the first front face that has it
   std::vector<int> degree_;     // per vertex: the front faces that have it
   Id first_interior_ = 0;
-  // Front faces for the searches of steps 2 and 5. 17.4.4 keeps one tree for the faces and one
-  // for the sides; here the faces' index serves for the sides and the nodes too (every front
-  // side and node is on a front face, see consistent() and step()).
+  // Front nodes and faces for the searches of steps 2 and 5. 17.4.4 keeps one tree for the
+  // faces and one for the sides; here the faces' index serves for the sides too (every front
+  // side is a side of a front face, see consistent()), and the nodes have their own.
+  using NodeIndex =
+      std::conditional_t<std::is_same_v<Index, BucketGrid<3>>, BucketGrid<3, true>, Index>;
+  NodeIndex nodes_;
   Index face_index_;
   Changes changes_;
   std::vector<Candidate> candidates_;
-  std::vector<Candidate> more_;  // step(): the nodes tried last
   std::vector<Vec> nearby_;
-  std::vector<std::uint32_t> mark_;  // per vertex: mark_clock_ once step() has seen it
-  std::uint32_t mark_clock_ = 0;
   std::vector<Near> near_;
   std::vector<Id> free_faces_;
   std::uint64_t queued_ = 0;
