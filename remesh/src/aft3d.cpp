@@ -519,8 +519,54 @@ class Generator {
     const Id dd = d == no_id ? probe_id : d;
     const Box lo = box(pa.cwiseMin(pb).cwiseMin(pc).cwiseMin(pd));
     const Box hi = box(pa.cwiseMax(pb).cwiseMax(pc).cwiseMax(pd));
+    // The tetrahedron's face planes, each with its normal (y - x) x (z - x) pointing inwards
+    // ((x, y, z, w) an even permutation of (a, b, c, d), w the opposite vertex).
+    struct Plane {
+      Vec x, n;
+      double scale;  // plane_margin^2 |y - x|^2 |z - x|^2
+      std::array<Id, 3> v;
+    };
+    std::array<Plane, 4> planes;
+    {
+      const std::array<std::array<int, 3>, 4> order{{{0, 1, 2}, {0, 2, 3}, {0, 3, 1}, {1, 3, 2}}};
+      const std::array<Id, 4> tv{a, b, c, dd};
+      const std::array<const Vec*, 4> tp{&pa, &pb, &pc, &pd};
+      for (int i = 0; i < 4; ++i) {
+        const auto& o = order[i];
+        const Vec e1 = *tp[o[1]] - *tp[o[0]], e2 = *tp[o[2]] - *tp[o[0]];
+        planes[i] = {*tp[o[0]],
+                     e1.cross(e2),
+                     plane_margin * plane_margin * e1.squaredNorm() * e2.squaredNorm(),
+                     {tv[o[0]], tv[o[1]], tv[o[2]]}};
+      }
+    }
+    // Is front face g outside the closed tetrahedron, but for vertices they share? So when,
+    // for one face plane, each of its vertices is a vertex of that face or plainly outside
+    // (plane_margin), one at least outside: then g meets the tetrahedron at most in the
+    // shared vertices or side, and none of the tests below can fail for it (they allow
+    // exactly that contact). A shortcut, the decisions the same: most faces near a face are
+    // beside it on the front, across one of these planes.
+    auto outside = [&](const Near& g) {
+      for (const Plane& plane : planes) {
+        int out = 0;
+        for (int k = 0; k < 3; ++k) {
+          const Id v = g.v[k];
+          if (v == plane.v[0] || v == plane.v[1] || v == plane.v[2]) continue;
+          const Vec r = g.p[k] - plane.x;
+          const double det = plane.n.dot(r);
+          if (!(det < 0 && det * det > plane.scale * r.squaredNorm())) {
+            out = -1;
+            break;
+          }
+          ++out;
+        }
+        if (out > 0) return true;
+      }
+      return false;
+    };
     for (const Near& g : near_) {
       if (disjoint(g.lo, g.hi, lo, hi)) continue;
+      if (outside(g)) continue;
       const auto& w = g.v;
       // No new side crosses a front face (the face itself aside).
       if (g.face != f)
