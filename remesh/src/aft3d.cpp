@@ -699,14 +699,29 @@ class Generator {
     const Vec p1 = height * n;
     const double delta1 = std::max({(p1 - a).norm(), (p1 - b).norm(), (p1 - c).norm()});
     const double far_vertex = std::max({ra, rb, rc});  // |D|, D the vertex furthest from M
-    // The relevant nodes: within height + r of M, r as in aft2d.cpp.
-    const double reach = wide ? 1.05 * (1.5 * height + delta1) * widen
-                              : 1.05 * (height + std::max(node_radius * delta1, 0.5));
-    const Vec radius = ball_box(t_inv, reach);
-    Box region_lo = box(m - radius), region_hi = box(m + radius);
+    // The relevant nodes. For the recovery search, those within its radius of M; else those
+    // that the later steps look at: within node_radius delta1 of P1 (the candidates) and
+    // within 0.5 of a new point (the crowding test), in the box of those balls (1% larger,
+    // for rounding). The ball around M that holds them all has a box some 3 times larger.
+    Box region_lo, region_hi;
+    if (wide) {
+      const Vec radius = ball_box(t_inv, 1.05 * (1.5 * height + delta1) * widen);
+      region_lo = box(m - radius), region_hi = box(m + radius);
+    } else {
+      const Vec r1 = ball_box(t_inv, 1.01 * node_radius * delta1), at = m + t_inv * p1;
+      region_lo = box(at - r1), region_hi = box(at + r1);
+      const Vec r2 = ball_box(t_inv, 1.01 * 0.5);
+      for (int k = 0; k < 3; ++k) {
+        const Vec x = m + t_inv * ((1.0 - 0.2 * k) * p1);  // as the new points below
+        for (int i = 0; i < 3; ++i) {
+          region_lo[i] = std::min(region_lo[i], x[i] - r2[i]);
+          region_hi[i] = std::max(region_hi[i], x[i] + r2[i]);
+        }
+      }
+    }
     candidates_.clear();
     nearby_.clear();
-    nodes_.overlapping(box(m - radius), box(m + radius), [&](Id v) {
+    nodes_.overlapping(region_lo, region_hi, [&](Id v) {
       if (v == ia || v == ib || v == ic) return;
       const Vec q = t * (point(v) - m);
       nearby_.push_back(q);
