@@ -1149,7 +1149,7 @@ Aft3Result advance_front_3d(const Front3& front, const SizeField<3>& field,
   options.max_refronts = std::max(options.max_refronts, 0);
   // A bucket grid where the spacing varies less than 32:1, the ADT beyond (as aft2d.cpp).
   if (spacing_ratio(front, field) <= 32)
-    return Generator<BucketGrid<3>>(front, field, options).run();
+    return Generator<BucketGrid<3, false, float>>(front, field, options).run();
   return Generator<BoxTree<3>>(front, field, options).run();
 }
 
