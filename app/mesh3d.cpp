@@ -56,7 +56,7 @@ int fill_volume(const ClosedSurface& surface, const SizeField<3>& field,
   Improve3Stats improve;
   {
     Progress progress("improving");
-    improve = improve_mesh_3d(result.mesh, field);
+    improve = improve_mesh_3d(result.mesh, field, {}, std::move(result.neighbours));
   }
   times.lap("swaps and smoothing (#8 point 4)");
   CheckOptions check_options;

@@ -123,7 +123,7 @@ Run run_once(double h) {
     fail("cube at " + std::to_string(h) + ": " + result.message);
   r.before = quality_report(result.mesh, field);
   const double t3 = cpu_seconds();
-  improve_mesh_3d(result.mesh, field);
+  improve_mesh_3d(result.mesh, field, {}, std::move(result.neighbours));
   const double t4 = cpu_seconds();
   r.check = t1 - t0;
   r.front = t2 - t1;

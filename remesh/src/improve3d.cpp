@@ -92,10 +92,12 @@ struct Plan {
 
 class Improver {
  public:
-  Improver(Mesh3& m, const SizeField<3>& field, const Improve3Options& options)
+  Improver(Mesh3& m, const SizeField<3>& field, const Improve3Options& options,
+           std::vector<Id> neighbours)
       : m_(m), field_(field), o_(options) {
     o_.max_ring_size = std::clamp(o_.max_ring_size, 3, max_ring);
-    n_ = cell_neighbours(m_);
+    n_ = neighbours.size() == 4 * std::size_t(m_.num_cells()) ? std::move(neighbours)
+                                                              : cell_neighbours(m_);
     where_.assign(m_.num_verts(), no_id);
     tv_.resize(m_.num_verts());
     for (Id v = 0; v < m_.num_verts(); ++v) {
@@ -1400,9 +1402,9 @@ class Improver {
 }  // namespace
 
 Improve3Stats improve_mesh_3d(Mesh3& mesh, const SizeField<3>& field,
-                              const Improve3Options& options) {
+                              const Improve3Options& options, std::vector<Id> neighbours) {
   if (mesh.num_cells() == 0) return {};
-  Improver improver(mesh, field, options);
+  Improver improver(mesh, field, options, std::move(neighbours));
   return improver.run();
 }
 

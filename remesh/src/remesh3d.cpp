@@ -241,7 +241,8 @@ RemeshResult<3> detail::remesh_located(const Mesh3& old, const BackgroundMesh<3>
     // in range (about half a point from run to run), the improvement 5 s of a 330 s pass;
     // polar2 97.34, 97.45, 96.94 %; linear 99.55, 99.50, 99.54 %.
     improve.passes = limited ? 20 : 8;
-    const Improve3Stats improved = improve_mesh_3d(made.mesh, field, improve);
+    const Improve3Stats improved =
+        improve_mesh_3d(made.mesh, field, improve, std::move(made.neighbours));
     report.boundary_sides = made.mesh.num_facets();
     report.swaps =
         improved.swaps23 + improved.swaps32 + improved.edge_removals + improved.long_removals;

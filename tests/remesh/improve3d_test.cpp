@@ -65,10 +65,11 @@ std::vector<std::array<Id, 4>> cell_sets(const Mesh3& m) {
 // facets and markers, boundary vertices where they were, the statistics those of
 // quality_report, the minimum not lower and the mean higher.
 Improve3Stats improve_and_check(Mesh3& mesh, const SizeField<3>& field,
-                                const Improve3Options& options = {}) {
+                                const Improve3Options& options = {},
+                                std::vector<Id> neighbours = {}) {
   const Mesh3 before = mesh;
   const QualityReport q0 = quality_report(before, field);
-  const Improve3Stats stats = improve_mesh_3d(mesh, field, options);
+  const Improve3Stats stats = improve_mesh_3d(mesh, field, options, std::move(neighbours));
   CheckOptions check;
   check.expected_measure = check_mesh(before).cell_measure;
   check.measure_tolerance = 1e-12;
@@ -207,6 +208,25 @@ TEST(Improve3d, GeneratedMeshesOfRandomSurfaces) {
     EXPECT_GT(after.min_angle, 10.0);
     EXPECT_GT(after.mean_quality, 0.84);
   }
+}
+
+// The generator's neighbours, given, stand for cell_neighbours: the same mesh comes out. A
+// wrong array is not taken (one of another size is found again).
+TEST(Improve3d, TheGeneratorsNeighboursGiveTheSameMesh) {
+  const RandomSurface r = test::random_closed_surface(2);
+  const ConstantSizeField<3> field(MeshParameters<3>::isotropic(r.spacing));
+  const ClosedSurface s = check_closed_surface(r.surface, r.description);
+  Aft3Result result = advance_front_3d(Front3::from(s), field);
+  ASSERT_EQ(result.status, Aft3Result::Status::done) << result.message;
+  Mesh3 found = result.mesh, short_list = result.mesh;
+  improve_mesh_3d(found, field);
+  std::vector<Id> truncated = result.neighbours;
+  truncated.pop_back();
+  improve_mesh_3d(short_list, field, {}, std::move(truncated));
+  improve_and_check(result.mesh, field, {}, std::move(result.neighbours));
+  EXPECT_EQ(result.mesh.cell2vert, found.cell2vert);
+  EXPECT_EQ(result.mesh.coords, found.coords);
+  EXPECT_EQ(short_list.cell2vert, found.cell2vert);
 }
 
 // In a field stretched 5:1 the quality is measured in the metric: a star polyhedron

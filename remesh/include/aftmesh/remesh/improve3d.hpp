@@ -66,6 +66,7 @@
 #include <aftmesh/metric/size_field.hpp>
 
 #include <cstddef>
+#include <vector>
 
 namespace aftmesh {
 
@@ -126,7 +127,9 @@ struct Improve3Stats {
 
 // Improves `mesh` (tetrahedra positively oriented, boundary facets listed) in the metric of
 // `field`. The mesh stays valid (check_mesh, core/validation.hpp), its volume unchanged.
+// neighbours: cell_neighbours(mesh) if the caller has them (Aft3Result::neighbours), else empty
+// (then they are found, some 8% of the improvement's time).
 Improve3Stats improve_mesh_3d(Mesh3& mesh, const SizeField<3>& field,
-                              const Improve3Options& options = {});
+                              const Improve3Options& options = {}, std::vector<Id> neighbours = {});
 
 }  // namespace aftmesh
