@@ -16,6 +16,9 @@
 #include <limits>
 #include <type_traits>
 #include <vector>
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 namespace aftmesh {
 
@@ -129,6 +132,13 @@ class BucketGrid {
     }
     StoredBox lo, hi;  // the target rounded outwards, compared with the stored boxes
     for (int k = 0; k < Dim; ++k) lo[k] = down(tmin[k]), hi[k] = up(tmax[k]);
+#if defined(__SSE2__)
+    [[maybe_unused]] __m128 lo4, hi4;
+    if constexpr (simd) {
+      lo4 = _mm_setr_ps(lo[0], lo[1], lo[2], 0);
+      hi4 = _mm_setr_ps(hi[0], hi[1], hi[2], 0);
+    }
+#endif
     for_each_index(first, last, [&](const std::array<std::int32_t, Dim>& at) {
       for (Id k = head_[flat(at)]; k != no_id; k = chunks_[k].next) {
         const Chunk& chunk = chunks_[k];
@@ -138,8 +148,17 @@ class BucketGrid {
           // Without short cuts (&, not &&): one branch per entry, where most entries miss and
           // the branches of a short-cut test are mispredicted often.
           bool overlaps = true;
-          for (int d = 0; d < Dim; ++d)
-            overlaps = overlaps & (en.min[d] <= hi[d]) & (en.upper()[d] >= lo[d]);
+#if defined(__SSE2__)
+          if constexpr (simd) {
+            // Both corners in two 4-lane compares (lane 3 of each load is the next field:
+            // masked off).
+            const __m128 below = _mm_cmple_ps(_mm_loadu_ps(en.min.data()), hi4);
+            const __m128 above = _mm_cmpge_ps(_mm_loadu_ps(en.max.data()), lo4);
+            overlaps = (_mm_movemask_ps(_mm_and_ps(below, above)) & 7) == 7;
+          } else
+#endif
+            for (int d = 0; d < Dim; ++d)
+              overlaps = overlaps & (en.min[d] <= hi[d]) & (en.upper()[d] >= lo[d]);
           if (!overlaps) continue;
           // Reported from one cell: the one holding the lower corner of the overlap of the box
           // and the query.
@@ -159,6 +178,9 @@ class BucketGrid {
   };
 
   using StoredBox = std::array<Stored, Dim>;
+  // 3D boxes of floats are tested with SSE (x86-64 always has it): most entries a query scans
+  // miss it, and the six compares and their loop were most of the scan's instructions.
+  static constexpr bool simd = Dim == 3 && !Points && std::is_same_v<Stored, float>;
   static_assert(std::is_same_v<Stored, double> || std::is_same_v<Stored, float>);
   // The float next to f towards -infinity (step < 0) or +infinity (step > 0), f not NaN and not
   // that infinity: one step of the bit pattern (std::nextafter is a library call).
