@@ -1,10 +1,13 @@
 #pragma once
 // A uniform bucket grid over axis-aligned boxes: the plain alternative to the ADT
-// (adt.hpp), with the same interface as BoxTree. Each box is listed in every cell it
-// overlaps; a query reports a box once, from the cell that holds the lower corner of the
-// overlap of the box and the query ("reference point" deduplication: no per-query state, so
-// concurrent queries are safe). Best when the stored boxes have about one size, as the sides
-// of a front do where the spacing varies slowly; bench/README.md compares the two.
+// (adt.hpp), with the same interface as BoxTree. A box that reaches over at most two cells in
+// each direction is listed once, in a "loose" list of the cell of its lower corner, and a query
+// reads those lists from one cell before its own (a box that meets it starts there or later);
+// a larger box is listed in every cell it overlaps, and a query reports it once, from the cell
+// that holds the lower corner of the overlap of the box and the query ("reference point"
+// deduplication). No per-query state either way, so concurrent queries are safe. Best when
+// the stored boxes have about one size, as the sides of a front do where the spacing varies
+// slowly; bench/README.md compares it with the ADT.
 #include <aftmesh/core/ids.hpp>
 
 #include <algorithm>
@@ -45,6 +48,7 @@ class BucketGrid {
       }
       if (total <= max_cells) {
         head_.assign(total, no_id);
+        if constexpr (!Points) loose_head_.assign(total, no_id);
         break;
       }
       h *= 1.5;
@@ -73,49 +77,26 @@ class BucketGrid {
       o.last[k] = static_cast<std::int32_t>(index(entry.upper()[k], k));
     }
     entry.first = o.first;
-    for_cells(o.first, o.last, [&](std::size_t c) {
-      Id h = head_[c];
-      if (h == no_id || chunks_[h].count == chunk_size) {  // a chunk from the pool
-        Id fresh;
-        if (free_ != no_id) {
-          fresh = free_;
-          free_ = chunks_[fresh].next;
-        } else {
-          fresh = static_cast<Id>(chunks_.size());
-          chunks_.emplace_back();
-        }
-        chunks_[fresh].next = h;
-        chunks_[fresh].count = 0;
-        head_[c] = h = fresh;
-      }
-      chunks_[h].entry[chunks_[h].count++] = entry;
-    });
+    // A box over at most two cells in each direction goes into the loose list of its first
+    // cell only (see overlapping()); a larger one into the list of every cell it meets.
+    o.loose = !Points;
+    for (int k = 0; k < Dim; ++k) o.loose = o.loose && o.last[k] - o.first[k] <= 1;
+    if (o.loose) {
+      push(loose_head_[flat(o.first)], entry);
+    } else {
+      for_cells(o.first, o.last, [&](std::size_t c) { push(head_[c], entry); });
+    }
     ++size_;
   }
 
   bool erase(Id object) {
     if (!contains(object)) return false;
     Object& o = objects_[object];
-    // In each of its cells: the entry is overwritten by the last one of the cell's first chunk
-    // (the only chunk that is not full), which is freed when it empties.
-    for_cells(o.first, o.last, [&](std::size_t c) {
-      const Id h = head_[c];
-      Chunk& head = chunks_[h];
-      for (Id k = h; k != no_id; k = chunks_[k].next) {
-        Chunk& chunk = chunks_[k];
-        for (std::uint32_t i = 0; i < chunk.count; ++i)
-          if (chunk.entry[i].object == object) {
-            chunk.entry[i] = head.entry[--head.count];
-            if (head.count == 0) {
-              head_[c] = head.next;
-              head.next = free_;
-              free_ = h;
-            }
-            return;
-          }
-      }
-      assert(false && "an object's entry is missing from its cell");
-    });
+    if (o.loose) {
+      remove(loose_head_[flat(o.first)], object);
+    } else {
+      for_cells(o.first, o.last, [&](std::size_t c) { remove(head_[c], object); });
+    }
     o.live = false;
     --size_;
     return true;
@@ -130,38 +111,37 @@ class BucketGrid {
       last[k] = static_cast<std::int32_t>(index(tmax[k], k));
       if (first[k] > last[k]) return;  // an empty (or NaN) target
     }
-    StoredBox lo, hi;  // the target rounded outwards, compared with the stored boxes
-    for (int k = 0; k < Dim; ++k) lo[k] = down(tmin[k]), hi[k] = up(tmax[k]);
+    Target target;  // rounded outwards, compared with the stored boxes
+    for (int k = 0; k < Dim; ++k) target.lo[k] = down(tmin[k]), target.hi[k] = up(tmax[k]);
 #if defined(__SSE2__)
-    [[maybe_unused]] __m128 lo4, hi4;
     if constexpr (simd) {
-      lo4 = _mm_setr_ps(lo[0], lo[1], lo[2], 0);
-      hi4 = _mm_setr_ps(hi[0], hi[1], hi[2], 0);
+      target.lo4 = _mm_setr_ps(target.lo[0], target.lo[1], target.lo[2], 0);
+      target.hi4 = _mm_setr_ps(target.hi[0], target.hi[1], target.hi[2], 0);
     }
 #endif
+    // The loose lists: a box that meets the target has its upper corner in a cell from
+    // `first` on, so its lower corner (at most one cell before) in one from first - 1 on. Each
+    // box is in one list: none is reported twice.
+    if constexpr (!Points) {
+      std::array<std::int32_t, Dim> before = first;
+      for (int k = 0; k < Dim; ++k) before[k] = std::max(first[k] - 1, 0);
+      for_each_index(before, last, [&](const std::array<std::int32_t, Dim>& at) {
+        for (Id k = loose_head_[flat(at)]; k != no_id; k = chunks_[k].next) {
+          const Chunk& chunk = chunks_[k];
+          for (std::uint32_t i = 0; i < chunk.count; ++i)
+            if (meets(chunk.entry[i], target)) visit(chunk.entry[i].object);
+        }
+      });
+    }
+    // The other boxes are in the list of each cell they meet, reported from one: the cell
+    // holding the lower corner of the overlap of the box and the target.
     for_each_index(first, last, [&](const std::array<std::int32_t, Dim>& at) {
       for (Id k = head_[flat(at)]; k != no_id; k = chunks_[k].next) {
         const Chunk& chunk = chunks_[k];
         for (std::uint32_t i = 0; i < chunk.count; ++i) {
           // The box is in the entry: no look-up of the object (a cache miss per entry).
           const Entry& en = chunk.entry[i];
-          // Without short cuts (&, not &&): one branch per entry, where most entries miss and
-          // the branches of a short-cut test are mispredicted often.
-          bool overlaps = true;
-#if defined(__SSE2__)
-          if constexpr (simd) {
-            // Both corners in two 4-lane compares (lane 3 of each load is the next field:
-            // masked off).
-            const __m128 below = _mm_cmple_ps(_mm_loadu_ps(en.min.data()), hi4);
-            const __m128 above = _mm_cmpge_ps(_mm_loadu_ps(en.max.data()), lo4);
-            overlaps = (_mm_movemask_ps(_mm_and_ps(below, above)) & 7) == 7;
-          } else
-#endif
-            for (int d = 0; d < Dim; ++d)
-              overlaps = overlaps & (en.min[d] <= hi[d]) & (en.upper()[d] >= lo[d]);
-          if (!overlaps) continue;
-          // Reported from one cell: the one holding the lower corner of the overlap of the box
-          // and the query.
+          if (!meets(en, target)) continue;
           bool reference = true;
           for (int d = 0; d < Dim; ++d)
             reference = reference & (std::max(en.first[d], first[d]) == at[d]);
@@ -175,6 +155,7 @@ class BucketGrid {
   struct Object {
     std::array<std::int32_t, Dim> first{}, last{};  // its range of cells
     bool live = false;
+    bool loose = false;  // in the loose list of its first cell (insert())
   };
 
   using StoredBox = std::array<Stored, Dim>;
@@ -278,9 +259,76 @@ class BucketGrid {
     std::array<Entry, chunk_size> entry;
   };
   std::vector<Id> head_;  // per bucket: its first chunk, the only one that may not be full
+  // Per bucket, as head_: the boxes whose lower corner is in it and that reach over at most two
+  // buckets in each direction (most of those a front keeps: each is listed once instead of in
+  // up to 2^Dim buckets, and a query reads it once). Empty for points.
+  std::vector<Id> loose_head_;
   std::vector<Chunk> chunks_;
   Id free_ = no_id;
   std::vector<Object> objects_;
+
+  // A query's target, as stored (and for the SSE test, in 4 lanes).
+  struct Target {
+    StoredBox lo, hi;
+#if defined(__SSE2__)
+    __m128 lo4, hi4;
+#endif
+  };
+  // Does the entry's box meet the target? Without short cuts (&, not &&): one branch per
+  // entry, where most entries miss and the branches of a short-cut test are mispredicted often.
+  static bool meets(const Entry& en, const Target& t) {
+#if defined(__SSE2__)
+    if constexpr (simd) {
+      // Both corners in two 4-lane compares (lane 3 of each load is the next field: masked off).
+      const __m128 below = _mm_cmple_ps(_mm_loadu_ps(en.min.data()), t.hi4);
+      const __m128 above = _mm_cmpge_ps(_mm_loadu_ps(en.max.data()), t.lo4);
+      return (_mm_movemask_ps(_mm_and_ps(below, above)) & 7) == 7;
+    }
+#endif
+    bool overlaps = true;
+    for (int d = 0; d < Dim; ++d)
+      overlaps = overlaps & (en.min[d] <= t.hi[d]) & (en.upper()[d] >= t.lo[d]);
+    return overlaps;
+  }
+  // Adds the entry to the bucket list that starts at `head`.
+  void push(Id& head, const Entry& entry) {
+    Id h = head;
+    if (h == no_id || chunks_[h].count == chunk_size) {  // a chunk from the pool
+      Id fresh;
+      if (free_ != no_id) {
+        fresh = free_;
+        free_ = chunks_[fresh].next;
+      } else {
+        fresh = static_cast<Id>(chunks_.size());
+        chunks_.emplace_back();
+      }
+      chunks_[fresh].next = h;
+      chunks_[fresh].count = 0;
+      head = h = fresh;
+    }
+    chunks_[h].entry[chunks_[h].count++] = entry;
+  }
+  // Removes the object's entry from the bucket list at `head`: it is overwritten by the last
+  // entry of the list's first chunk (the only one that may not be full), which is freed when
+  // it empties.
+  void remove(Id& head, Id object) {
+    const Id h = head;
+    Chunk& first = chunks_[h];
+    for (Id k = h; k != no_id; k = chunks_[k].next) {
+      Chunk& chunk = chunks_[k];
+      for (std::uint32_t i = 0; i < chunk.count; ++i)
+        if (chunk.entry[i].object == object) {
+          chunk.entry[i] = first.entry[--first.count];
+          if (first.count == 0) {
+            head = first.next;
+            first.next = free_;
+            free_ = h;
+          }
+          return;
+        }
+    }
+    assert(false && "an object's entry is missing from its bucket");
+  }
   std::size_t size_ = 0;
 };
 
