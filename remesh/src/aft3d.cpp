@@ -1081,8 +1081,9 @@ class Generator {
   // Front nodes and faces for the searches of steps 2 and 5. 17.4.4 keeps one tree for the
   // faces and one for the sides; here the faces' index serves for the sides too (every front
   // side is a side of a front face, see consistent()), and the nodes have their own.
+  // The nodes in a grid of points where the faces are in a grid (of any stored type).
   using NodeIndex =
-      std::conditional_t<std::is_same_v<Index, BucketGrid<3>>, BucketGrid<3, true>, Index>;
+      std::conditional_t<std::is_same_v<Index, BoxTree<3>>, Index, BucketGrid<3, true>>;
   NodeIndex nodes_;
   Index face_index_;
   Changes changes_;
