@@ -637,6 +637,18 @@ class Generator {
     return true;
   }
 
+  // Is the mean ratio 12 (3V)^(2/3) / sum l^2 of (a, b, c, q) below `sliver` (or V <= 0)?
+  // Compared as cubes, 1728 (3V)^2 against sliver^3 (sum l^2)^3: no power (std::pow was 3%
+  // of the front's instructions).
+  static bool is_sliver(const Vec& a, const Vec& b, const Vec& c, const Vec& q) {
+    const Vec ab = b - a, ac = c - a, aq = q - a;
+    const double three_volume = 0.5 * ab.cross(ac).dot(aq);
+    if (!(three_volume > 0)) return true;
+    const double sum_l2 = ab.squaredNorm() + ac.squaredNorm() + aq.squaredNorm() +
+                          (c - b).squaredNorm() + (q - b).squaredNorm() + (q - c).squaredNorm();
+    return 1728 * three_volume * three_volume < sliver * sliver * sliver * sum_l2 * sum_l2 * sum_l2;
+  }
+
   // The half-widths of the physical box that holds the normalized ball of radius r.
   static Vec ball_box(const Matrix<3>& t_inv, double r) {
     return r * Vec(t_inv.row(0).norm(), t_inv.row(1).norm(), t_inv.row(2).norm());
@@ -731,10 +743,9 @@ class Generator {
       // Step 4(a): the sphere through D and Q with its centre on the line M-P1; the centre's
       // height along n orders the candidates, the lowest first.
       double order = (q.squaredNorm() - far_vertex * far_vertex) / (2 * along);
-      const double quality = tetrahedron_mean_ratio({a.data(), b.data(), c.data(), q.data()});
-      if (wide)
-        order = -quality;  // recovery: the best-shaped tetrahedron first
-      else if (quality < sliver)
+      if (wide)  // recovery: the best-shaped tetrahedron first
+        order = -tetrahedron_mean_ratio({a.data(), b.data(), c.data(), q.data()});
+      else if (is_sliver(a, b, c, q))
         return;
       candidates_.push_back({order, v, q, point(v)});
     });
@@ -808,7 +819,7 @@ class Generator {
           const Vec q = t * (g.p[k] - m);
           const double along = q.dot(n);
           if (along <= 0 || (q - p1).norm() < node_radius * delta1) continue;
-          if (tetrahedron_mean_ratio({a.data(), b.data(), c.data(), q.data()}) < sliver) continue;
+          if (is_sliver(a, b, c, q)) continue;
           const double order = (q.squaredNorm() - far_vertex * far_vertex) / (2 * along);
           candidates_.push_back({order, v, q, g.p[k]});
         }
