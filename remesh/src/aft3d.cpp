@@ -248,6 +248,12 @@ class Generator {
     std::uint64_t clock_ = 0;
     std::vector<std::uint64_t> stamp_;
   };
+  // A front face's vertices and their points together, for the searches (which read them for
+  // every face they find: from faces_ and the mesh's points, four dependent loads).
+  struct Geometry {
+    std::array<Vec, 3> p;
+    std::array<Id, 3> v;
+  };
   // A front face near the face being advanced, gathered once per step (see step()).
   struct Near {
     Id face;
@@ -334,6 +340,8 @@ class Generator {
     face.alive = true;
     face.key = face_key(v);
     face.stamp = ++queued_;
+    if (geometry_.size() <= f) geometry_.resize(std::size_t(f) + 1);
+    geometry_[f] = {{point(v[0]), point(v[1]), point(v[2])}, v};
     Box lo = box(point(v[0])), hi = lo;
     for (int k = 0; k < 3; ++k) {
       face.next[k] = first_face_[v[k]];
@@ -390,8 +398,8 @@ class Generator {
   void gather(const Box& lo, const Box& hi) {
     near_.clear();
     face_index_.overlapping(lo, hi, [&](Id g) {
-      const auto& w = faces_[g].v;
-      Near n{g, w, {point(w[0]), point(w[1]), point(w[2])}, {}, {}};
+      const Geometry& e = geometry_[g];
+      Near n{g, e.v, e.p, {}, {}};
       n.lo = box(n.p[0].cwiseMin(n.p[1]).cwiseMin(n.p[2]));
       n.hi = box(n.p[0].cwiseMax(n.p[1]).cwiseMax(n.p[2]));
       near_.push_back(n);
@@ -1083,6 +1091,7 @@ class Generator {
   const Aft3Options& options_;
   Mesh3 mesh_;
   std::vector<Face> faces_;
+  std::vector<Geometry> geometry_;  // per face of faces_
   std::vector<Id> neighbours_;
   std::vector<bool> alive_cell_;
   std::size_t live_cells_ = 0;
