@@ -143,9 +143,9 @@ class Generator {
         }
         // A face that failed is retried only where the front has changed since: the same step
         // on the same front would fail again (nothing else it reads changes).
-        const Face& tried = faces_[f];
-        const bool same_front = tried.attempts > 0 &&
-                                !changes_.since(tried.region_lo, tried.region_hi, tried.failed_at);
+        const bool same_front =
+            faces_[f].attempts > 0 &&
+            !changes_.since(failed_[f].region_lo, failed_[f].region_hi, failed_[f].at);
         if (same_front) {
           ++stats_.retries_skipped;
         } else if (step(f, 0)) {
@@ -188,9 +188,12 @@ class Generator {
     int attempts = 0;
     bool alive = true;
     std::uint64_t stamp = 0;
-    // The last failed step (attempts > 0): the clock of changes_ then, and the box of all that
-    // the step read (nodes, faces, candidates).
-    std::uint64_t failed_at = 0;
+  };
+  // A face's last failed step (attempts > 0): the clock of changes_ then, and the box of all
+  // that the step read (nodes, faces, candidates). Apart from Face, which the walks around a
+  // vertex read (56 bytes instead of 112).
+  struct Failure {
+    std::uint64_t at = 0;
     Box region_lo{}, region_hi{};
   };
   // When the front last changed, over a grid of cells: add_face and remove_face stamp the
@@ -336,7 +339,8 @@ class Generator {
     face.v = v;
     face.behind = behind;
     face.attempts = 0;
-    face.failed_at = 0;
+    if (failed_.size() <= f) failed_.resize(std::size_t(f) + 1);
+    failed_[f].at = 0;
     face.alive = true;
     face.key = face_key(v);
     face.stamp = ++queued_;
@@ -859,10 +863,7 @@ class Generator {
       region_hi[i] = std::max(region_hi[i], face_hi[i]);
     }
     for (const Candidate& cand : candidates_) widen_by(region_lo, region_hi, cand);
-    Face& face = faces_[f];
-    face.failed_at = changes_.now();
-    face.region_lo = region_lo;
-    face.region_hi = region_hi;
+    failed_[f] = {changes_.now(), region_lo, region_hi};
     return false;
   }
 
@@ -1091,6 +1092,7 @@ class Generator {
   const Aft3Options& options_;
   Mesh3 mesh_;
   std::vector<Face> faces_;
+  std::vector<Failure> failed_;     // per face of faces_
   std::vector<Geometry> geometry_;  // per face of faces_
   std::vector<Id> neighbours_;
   std::vector<bool> alive_cell_;
