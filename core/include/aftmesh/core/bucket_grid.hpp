@@ -142,9 +142,9 @@ class BucketGrid {
           // The box is in the entry: no look-up of the object (a cache miss per entry).
           const Entry& en = chunk.entry[i];
           if (!meets(en, target)) continue;
-          bool reference = true;
+          unsigned reference = 1;  // (as unsigned: & of bools, no short cut)
           for (int d = 0; d < Dim; ++d)
-            reference = reference & (std::max(en.first[d], first[d]) == at[d]);
+            reference &= unsigned(std::max(en.first[d], first[d]) == at[d]);
           if (reference) visit(en.object);
         }
       }
@@ -285,10 +285,10 @@ class BucketGrid {
       return (_mm_movemask_ps(_mm_and_ps(below, above)) & 7) == 7;
     }
 #endif
-    bool overlaps = true;
+    unsigned overlaps = 1;  // (as unsigned: & of bools, no short cut)
     for (int d = 0; d < Dim; ++d)
-      overlaps = overlaps & (en.min[d] <= t.hi[d]) & (en.upper()[d] >= t.lo[d]);
-    return overlaps;
+      overlaps &= unsigned(en.min[d] <= t.hi[d]) & unsigned(en.upper()[d] >= t.lo[d]);
+    return overlaps != 0;
   }
   // Adds the entry to the bucket list that starts at `head`.
   void push(Id& head, const Entry& entry) {
