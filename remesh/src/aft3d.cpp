@@ -80,6 +80,28 @@ constexpr double node_radius = 0.7;
 // absolute values of its six terms, each at most |y - x| |z - x| |o - x|, so below 6e-15 times
 // that product; the margin is 160 times that. Nearer the plane, the exact predicates decide.
 constexpr double plane_margin = 1e-12;
+// The plane of triangle (x, y, z) for that test: x, the normal (y - x) x (z - x) and
+// plane_margin^2 |y - x|^2 |z - x|^2.
+struct Plane {
+  Vector<3> x, n;
+  double scale;
+  Plane(const Vector<3>& px, const Vector<3>& py, const Vector<3>& pz) : x(px) {
+    const Vector<3> e1 = py - px, e2 = pz - px;
+    n = e1.cross(e2);
+    scale = plane_margin * plane_margin * e1.squaredNorm() * e2.squaredNorm();
+  }
+  // off: o lies plainly off the plane; behind: plainly off, on the side n points away from.
+  bool off(const Vector<3>& o) const {
+    const Vector<3> r = o - x;
+    const double det = n.dot(r);
+    return det * det > scale * r.squaredNorm();
+  }
+  bool behind(const Vector<3>& o) const {
+    const Vector<3> r = o - x;
+    const double det = n.dot(r);
+    return det < 0 && det * det > scale * r.squaredNorm();
+  }
+};
 // Below this mean ratio (normalized space) a tetrahedron on an existing node is a sliver.
 constexpr double sliver = 0.15;
 
@@ -331,6 +353,8 @@ class Generator {
     if (free_faces_.empty()) {
       f = static_cast<Id>(faces_.size());
       faces_.emplace_back();
+      failed_.emplace_back();
+      geometry_.emplace_back();
     } else {
       f = free_faces_.back();
       free_faces_.pop_back();
@@ -339,12 +363,10 @@ class Generator {
     face.v = v;
     face.behind = behind;
     face.attempts = 0;
-    if (failed_.size() <= f) failed_.resize(std::size_t(f) + 1);
     failed_[f].at = 0;
     face.alive = true;
     face.key = face_key(v);
     face.stamp = ++queued_;
-    if (geometry_.size() <= f) geometry_.resize(std::size_t(f) + 1);
     geometry_[f] = {{point(v[0]), point(v[1]), point(v[2])}, v};
     Box lo = box(point(v[0])), hi = lo;
     for (int k = 0; k < 3; ++k) {
@@ -509,8 +531,6 @@ class Generator {
       }
     std::array<int, 3> new_faces;  // k: the face abc[k], abc[k + 1], d
     std::array<Box, 3> face_lo, face_hi;
-    std::array<Vec, 3> face_normal;    // (y - x) x (d - x), x and y its first two vertices
-    std::array<double, 3> face_scale;  // for plane_margin, squared
     int faces = 0;
     for (int k = 0; k < 3; ++k) {
       const Id x = abc[k], y = abc[(k + 1) % 3];
@@ -520,9 +540,6 @@ class Generator {
         const Vec& py = *pabc[(k + 1) % 3];
         face_lo[faces] = box(px.cwiseMin(py).cwiseMin(pd));
         face_hi[faces] = box(px.cwiseMax(py).cwiseMax(pd));
-        const Vec e1 = py - px, e2 = pd - px;
-        face_normal[faces] = e1.cross(e2);
-        face_scale[faces] = plane_margin * plane_margin * e1.squaredNorm() * e2.squaredNorm();
         new_faces[faces++] = k;
       } else if (same_orientation(twin, x, y)) {
         return false;
@@ -533,25 +550,11 @@ class Generator {
     const Box hi = box(pa.cwiseMax(pb).cwiseMax(pc).cwiseMax(pd));
     // The tetrahedron's face planes, each with its normal (y - x) x (z - x) pointing inwards
     // ((x, y, z, w) an even permutation of (a, b, c, d), w the opposite vertex).
-    struct Plane {
-      Vec x, n;
-      double scale;  // plane_margin^2 |y - x|^2 |z - x|^2
-      std::array<Id, 3> v;
-    };
-    std::array<Plane, 4> planes;
-    {
-      const std::array<std::array<int, 3>, 4> order{{{0, 1, 2}, {0, 2, 3}, {0, 3, 1}, {1, 3, 2}}};
-      const std::array<Id, 4> tv{a, b, c, dd};
-      const std::array<const Vec*, 4> tp{&pa, &pb, &pc, &pd};
-      for (int i = 0; i < 4; ++i) {
-        const auto& o = order[i];
-        const Vec e1 = *tp[o[1]] - *tp[o[0]], e2 = *tp[o[2]] - *tp[o[0]];
-        planes[i] = {*tp[o[0]],
-                     e1.cross(e2),
-                     plane_margin * plane_margin * e1.squaredNorm() * e2.squaredNorm(),
-                     {tv[o[0]], tv[o[1]], tv[o[2]]}};
-      }
-    }
+    // Plane k + 1 is that of new face k (abc[k], abc[k + 1], d), plane 0 that of ABC.
+    const std::array<Plane, 4> planes{Plane(pa, pb, pc), Plane(pa, pd, pb), Plane(pb, pd, pc),
+                                      Plane(pc, pd, pa)};
+    const std::array<std::array<Id, 3>, 4> on_plane{
+        {{a, b, c}, {a, dd, b}, {b, dd, c}, {c, dd, a}}};
     // Is front face g outside the closed tetrahedron, but for vertices they share? So when,
     // for one face plane, each of its vertices is a vertex of that face or plainly outside
     // (plane_margin), one at least outside: then g meets the tetrahedron at most in the
@@ -559,14 +562,13 @@ class Generator {
     // exactly that contact). A shortcut, the decisions the same: most faces near a face are
     // beside it on the front, across one of these planes.
     auto outside = [&](const Near& g) {
-      for (const Plane& plane : planes) {
+      for (int i = 0; i < 4; ++i) {
+        const auto& on = on_plane[i];
         int out = 0;
         for (int k = 0; k < 3; ++k) {
           const Id v = g.v[k];
-          if (v == plane.v[0] || v == plane.v[1] || v == plane.v[2]) continue;
-          const Vec r = g.p[k] - plane.x;
-          const double det = plane.n.dot(r);
-          if (!(det < 0 && det * det > plane.scale * r.squaredNorm())) {
+          if (v == on[0] || v == on[1] || v == on[2]) continue;
+          if (!planes[i].behind(g.p[k])) {
             out = -1;
             break;
           }
@@ -581,23 +583,21 @@ class Generator {
       if (outside(g)) continue;
       const auto& w = g.v;
       // No new side crosses a front face (the face itself aside).
-      if (g.face != f)
+      if (g.face != f) {
+        // As below for the new faces: a side with one end on the front face, its other end d
+        // plainly off the face's plane, does not meet it elsewhere (d on it too: no side is).
+        int d_off = -1;  // found when first needed
         for (int i = 0; i < sides; ++i) {
           if (disjoint(side_lo[i], side_hi[i], g.lo, g.hi)) continue;
           const int k = new_sides[i];
-          // As below for the new faces: a side with one end on the front face, its other end
-          // plainly off the face's plane, does not meet it elsewhere.
-          const bool on_face = abc[k] == w[0] || abc[k] == w[1] || abc[k] == w[2];
-          if (on_face) {  // (d on it too: r = 0, and segment_conflict says no)
-            const Vec e1 = g.p[1] - g.p[0], e2 = g.p[2] - g.p[0], r = pd - g.p[0];
-            const double det = e1.cross(e2).dot(r);
-            if (det * det >
-                plane_margin * plane_margin * e1.squaredNorm() * e2.squaredNorm() * r.squaredNorm())
-              continue;
+          if (abc[k] == w[0] || abc[k] == w[1] || abc[k] == w[2]) {
+            if (d_off < 0) d_off = Plane(g.p[0], g.p[1], g.p[2]).off(pd);
+            if (d_off) continue;
           }
           if (segment_conflict(abc[k], dd, *pabc[k], pd, w[0], w[1], w[2], g.p[0], g.p[1], g.p[2]))
             return false;
         }
+      }
       // No side of the front face crosses a new face. Each side is tested once, from the
       // faces where it runs from the lower vertex to the higher: the front is a closed
       // oriented surface (the boundary of what is left to mesh), so every side has faces in
@@ -617,16 +617,11 @@ class Generator {
           const int j = new_faces[i];
           // A side with one end on the face meets it elsewhere only when its other end o
           // lies in the face's plane (segment_conflict); most are plainly off it, which the
-          // determinant below shows without a call (the filter: see plane_margin).
+          // plane test shows without a call.
           const Id x = abc[j], y = abc[(j + 1) % 3];
           const bool u_shared = u == x || u == y || u == dd;
           const bool v_shared = v == x || v == y || v == dd;
-          if (u_shared != v_shared) {
-            const Vec& o = u_shared ? pv : pu;
-            const Vec r = o - *pabc[j];
-            const double det = face_normal[i].dot(r);
-            if (det * det > face_scale[i] * r.squaredNorm()) continue;
-          }
+          if (u_shared != v_shared && planes[j + 1].off(u_shared ? pv : pu)) continue;
           if (segment_conflict(u, v, pu, pv, abc[j], abc[(j + 1) % 3], dd, *pabc[j],
                                *pabc[(j + 1) % 3], pd))
             return false;
@@ -1102,8 +1097,8 @@ class Generator {
   Id first_interior_ = 0;
   // Front nodes and faces for the searches of steps 2 and 5. 17.4.4 keeps one tree for the
   // faces and one for the sides; here the faces' index serves for the sides too (every front
-  // side is a side of a front face, see consistent()), and the nodes have their own.
-  // The nodes in a grid of points where the faces are in a grid (of any stored type).
+  // side is a side of a front face, see consistent()), and the nodes have their own: a grid of
+  // points where the faces are in a grid (of whichever stored type).
   using NodeIndex =
       std::conditional_t<std::is_same_v<Index, BoxTree<3>>, Index, BucketGrid<3, true>>;
   NodeIndex nodes_;
